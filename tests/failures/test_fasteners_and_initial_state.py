@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from workbench import kernels
 from workbench.failures import FastenerFailure, InitialOffsets, WheelFlangeOnRail
 from workbench.failures.initial_state import track_frame
 from workbench.solve import layout as L
@@ -89,8 +90,7 @@ def _pose_in_track(system, y, body):
     r = y[o:o + 3]
     s, d = system.alignment.project(float(r[0]), float(r[1]))
     T = track_frame(system.alignment, float(s))
-    from workbench.failures.initial_state import _qmat
-    R = _qmat(y[o + 3:o + 7])
+    R = kernels.get("quaternion_matrix")(*y[o + 3:o + 7])
     x_t = T.T @ R[:, 0]
     return float(d), math.atan2(x_t[1], x_t[0]), R
 

@@ -227,7 +227,7 @@ import pandas as pd
 from .. import kernels
 from .. import params as _p
 from ..track.alignment import (CANT_ANGLE, GRADE, HEADING, N_STATE, X, Y, Z, Alignment, track_project,
-                               track_state)
+                               track_rotation, track_state)
 from .hertz import STEEL, ContactMaterial, curvatures_from_radii, ellipse_coefficients, hertz_stiffness
 from ..track.structure import TrackStructure
 from ..track.structure import sleeper_window as _window  # [lo, hi) of sorted values within s +- half
@@ -1954,24 +1954,16 @@ def track_frame(align_tables, s, state, Q):
     ``workbench.track.alignment`` (track plane rolled by -phi).
     """
     track_state(align_tables, s, state)
-    cps, sps = math.cos(state[HEADING]), math.sin(state[HEADING])
-    gam = math.atan(state[GRADE])
-    cg, sg = math.cos(gam), math.sin(gam)
-    cph, sph = math.cos(state[CANT_ANGLE]), math.sin(state[CANT_ANGLE])
-    # Rz(psi) Ry(-gam)
-    a00, a01, a02 = cps * cg, -sps, -cps * sg
-    a10, a11, a12 = sps * cg, cps, -sps * sg
-    a20, a21, a22 = sg, 0.0, cg
-    # times Rx(-phi) = [[1, 0, 0], [0, cph, sph], [0, -sph, cph]]
-    Q[0, 0] = a00
-    Q[0, 1] = a01 * cph - a02 * sph
-    Q[0, 2] = a01 * sph + a02 * cph
-    Q[1, 0] = a10
-    Q[1, 1] = a11 * cph - a12 * sph
-    Q[1, 2] = a11 * sph + a12 * cph
-    Q[2, 0] = a20
-    Q[2, 1] = a21 * cph - a22 * sph
-    Q[2, 2] = a21 * sph + a22 * cph
+    t00, t01, t02, t10, t11, t12, t20, t21, t22 = track_rotation(state[HEADING], state[GRADE], state[CANT_ANGLE])
+    Q[0, 0] = t00
+    Q[0, 1] = t01
+    Q[0, 2] = t02
+    Q[1, 0] = t10
+    Q[1, 1] = t11
+    Q[1, 2] = t12
+    Q[2, 0] = t20
+    Q[2, 1] = t21
+    Q[2, 2] = t22
 
 
 @numba.njit(cache=True)

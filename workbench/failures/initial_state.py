@@ -45,9 +45,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import params as _p
-from ..solve import System, quaternion_from_euler
+from ..kernels import get as _kernel
+from ..solve import System
 from ..solve.layout import BODY_STATES, Q_OFF, R_OFF, W_OFF
-from ..track.alignment import CANT_ANGLE, GRADE, HEADING
+from ..track.alignment import CANT_ANGLE, GRADE, HEADING, track_rotation
 from ._common import axle_index
 
 #: KTH Table 3 / sec. 3.2 WFOR start: (lateral offset [m], yaw [deg]) of the leading wheelset, bogie, carbody
@@ -64,18 +65,15 @@ def _qmul(a, b):
                      aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw])
 
 
-def _qmat(q):
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+def _qmat(q) -> np.ndarray:
+    """Rotation body -> global of a quaternion (w, x, y, z), the generated ``quaternion_matrix`` kernel."""
+    return _kernel("quaternion_matrix")(*np.asarray(q, dtype=float))
 
 
 def track_frame(alignment, s: float) -> np.ndarray:
-    """Track frame at s: columns forward, left (in the cant plane), normal (as workbench.solve.kinematics)."""
+    """Track frame at s: columns forward, left (in the cant plane), normal (``track.alignment.track_rotation``)."""
     st = alignment.state(np.array([float(s)]))[0]
-    q = quaternion_from_euler(float(st[HEADING]), -math.atan(float(st[GRADE])), -float(st[CANT_ANGLE]))
-    return _qmat(np.asarray(q, dtype=float))
+    return np.array(track_rotation(float(st[HEADING]), float(st[GRADE]), float(st[CANT_ANGLE]))).reshape(3, 3)
 
 
 @dataclass(frozen=True)

@@ -50,7 +50,7 @@ import math
 
 from ..kernels import get as _kernel
 from ..track.alignment import (CANT_ANGLE, CANT_ANGLE_RATE, CURVATURE, GRADE, HEADING, VERTICAL_CURVATURE, X,
-                               Y, Z, track_project, track_state)
+                               Y, Z, track_project, track_rotation, track_state)
 from ._jit import hot
 from .layout import (AXES, B_TRACK, BODY_I, BODY_J, BODY_STATES, EPS_LENGTH, FRAME, FRAME_GLOBAL, FRAME_J,
                      FRAME_TRACK, G_D, G_DD, G_E, G_RI, G_RJ, G_VI, G_VJ, G_WE, GROUND, GROUND_TRACK, K_F, K_M,
@@ -65,30 +65,20 @@ def track_frame(tables, kin, TT, st, b):
     """Project body b's CoM onto the alignment; store s, offset, ds/dt, centreline, frame and its rate."""
     s, d, _status = track_project(tables, kin[b, K_POS], kin[b, K_POS + 1], kin[b, K_TS], TRACK_WINDOW)
     track_state(tables, s, st)
-    psi = st[HEADING]
     kappa = st[CURVATURE]
     grade = st[GRADE]
-    phi = st[CANT_ANGLE]
-    cp = math.cos(psi)
-    sp = math.sin(psi)
-    den = 1.0 / math.sqrt(1.0 + grade * grade)
-    ct = den            # cos(theta), theta = -atan(grade)
-    stt = -grade * den  # sin(theta)
-    ca = math.cos(phi)  # alpha = -phi
-    sa = -math.sin(phi)
-    # A = Ry(theta) Rx(alpha); T = Rz(psi) A
-    a00, a01, a02 = ct, stt * sa, stt * ca
-    a10, a11, a12 = 0.0, ca, -sa
-    a20, a21, a22 = -stt, ct * sa, ct * ca
-    TT[b, 0, 0] = cp * a00 - sp * a10
-    TT[b, 0, 1] = cp * a01 - sp * a11
-    TT[b, 0, 2] = cp * a02 - sp * a12
-    TT[b, 1, 0] = sp * a00 + cp * a10
-    TT[b, 1, 1] = sp * a01 + cp * a11
-    TT[b, 1, 2] = sp * a02 + cp * a12
-    TT[b, 2, 0] = a20
-    TT[b, 2, 1] = a21
-    TT[b, 2, 2] = a22
+    t00, t01, t02, t10, t11, t12, t20, t21, t22 = track_rotation(st[HEADING], grade, st[CANT_ANGLE])
+    TT[b, 0, 0] = t00
+    TT[b, 0, 1] = t01
+    TT[b, 0, 2] = t02
+    TT[b, 1, 0] = t10
+    TT[b, 1, 1] = t11
+    TT[b, 1, 2] = t12
+    TT[b, 2, 0] = t20
+    TT[b, 2, 1] = t21
+    TT[b, 2, 2] = t22
+    cp = math.cos(st[HEADING])
+    sp = math.sin(st[HEADING])
     kin[b, K_TS] = s
     kin[b, K_TD] = d
     kin[b, K_TC] = st[X]

@@ -474,6 +474,38 @@ def track_state(tables, s, out):
 
 
 @numba.njit(cache=True)
+def track_rotation(psi, grade, phi):
+    """Track frame T = Rz(psi) Ry(-atan(grade)) Rx(-phi), its 9 entries row-major (track -> global).
+
+    Columns: forward along the centreline including grade, left in the cant
+    plane, normal to the track plane. ``psi`` heading [rad], ``grade`` dz/ds
+    [-], ``phi`` cant angle [rad] (positive raises the right rail, so the
+    left axis dips by phi). The one routine for the track frame: the engine's
+    body pass, the obstacle contact, initial states and vehicle placement
+    call it (compiled or from Python).
+
+    References
+    ----------
+    EN 13803 (2017) cant definitions; rotation sequence of this module's
+    docstring (track plane rolled by -phi).
+    """
+    cp = math.cos(psi)
+    sp = math.sin(psi)
+    den = 1.0 / math.sqrt(1.0 + grade * grade)
+    ct = den            # cos(theta), theta = -atan(grade)
+    stt = -grade * den  # sin(theta)
+    ca = math.cos(phi)  # alpha = -phi
+    sa = -math.sin(phi)
+    # A = Ry(theta) Rx(alpha); T = Rz(psi) A
+    a00, a01, a02 = ct, stt * sa, stt * ca
+    a10, a11, a12 = 0.0, ca, -sa
+    a20, a21, a22 = -stt, ct * sa, ct * ca
+    return (cp * a00 - sp * a10, cp * a01 - sp * a11, cp * a02 - sp * a12,
+            sp * a00 + cp * a10, sp * a01 + cp * a11, sp * a02 + cp * a12,
+            a20, a21, a22)
+
+
+@numba.njit(cache=True)
 def _tangent_residual(seg, pan, x, y, s):
     # f = (P - r(s)) . t(s), d = (P - r(s)) . n(s), and the curvature at s
     px, py, psi, kappa, _dk, _i, _sig = _plan(seg, pan, s)

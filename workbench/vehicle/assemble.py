@@ -199,7 +199,7 @@ def _static_rolling(wheel, rail, gauge, b2b, r0, inc, load, mu):
 def _pose(alignment: Alignment, s_lo: float, s_hi: float, height: float):
     """Position, rotation and curvature of a body spanning [s_lo, s_hi] at ``height`` above the track plane."""
     st = alignment.state(np.array([s_lo, s_hi, 0.5 * (s_lo + s_hi)]))
-    from ..track.alignment import CANT_ANGLE, CURVATURE, GRADE, HEADING, X, Y, Z
+    from ..track.alignment import CANT_ANGLE, CURVATURE, GRADE, HEADING, X, Y, Z, track_rotation
     if s_hi > s_lo:
         c = 0.5 * (st[0, [X, Y, Z]] + st[1, [X, Y, Z]])
         d = st[1, [X, Y, Z]] - st[0, [X, Y, Z]]
@@ -211,13 +211,7 @@ def _pose(alignment: Alignment, s_lo: float, s_hi: float, height: float):
         grade = float(st[2, GRADE])
     phi = float(st[2, CANT_ANGLE])
     q = quaternion_from_euler(psi, -math.atan(grade), -phi)
-    cp, sp = math.cos(psi), math.sin(psi)
-    ct, stt = 1.0 / math.sqrt(1.0 + grade * grade), -grade / math.sqrt(1.0 + grade * grade)
-    ca, sa = math.cos(-phi), math.sin(-phi)
-    Rz = np.array([[cp, -sp, 0.0], [sp, cp, 0.0], [0.0, 0.0, 1.0]])
-    Ry = np.array([[ct, 0.0, stt], [0.0, 1.0, 0.0], [-stt, 0.0, ct]])
-    Rx = np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
-    R = Rz @ Ry @ Rx
+    R = np.array(track_rotation(psi, grade, phi)).reshape(3, 3)
     return c + R @ np.array([0.0, 0.0, height]), q, R, float(st[2, CURVATURE])
 
 
