@@ -61,7 +61,7 @@ def prefix_of(names) -> str:
 
 def initial_s(builder, body: str) -> float:
     """Arc length [m] of a body's initial CoM projected on the builder's alignment."""
-    r0 = next(b.r0 for b in builder._bodies if b.name == body)  # read-only look at the collected bodies
+    r0, _q0 = builder.initial_pose(body)
     s, _offset = builder.alignment.project(float(r0[0]), float(r0[1]))
     return float(s)
 

@@ -309,6 +309,11 @@ class SystemBuilder:
         rec = next(b for b in self._bodies if b.name == name)
         return np.array(rec.r0, dtype=float), np.array(rec.q0, dtype=float)
 
+    @property
+    def obstacles(self):
+        """The System's one :class:`~workbench.contact.obstacles.ObstacleSet` (None until obstacle contact is added)."""
+        return self._obstacles
+
     def add_curve(self, x, y, extrapolation: str = "linear") -> int:
         """Add a piecewise-linear characteristic y(x); returns its id for the element adders.
 

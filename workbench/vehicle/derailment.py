@@ -165,8 +165,8 @@ def add_post_derailment_contact(builder, names, template, obstacles=None, *,
         raise _p.ParameterError("template", type(template).__name__, "a vehicle template (load_vehicle(name))")
     params = (obstacle_parameters if isinstance(obstacle_parameters, _ob.ObstacleParameters)
               else _ob.load_obstacle_parameters(obstacle_parameters))
-    if obstacles is None and builder._obstacles is not None:
-        obstacles = builder._obstacles   # a second vehicle on the same builder: the System's one obstacle set
+    if obstacles is None and builder.obstacles is not None:
+        obstacles = builder.obstacles   # a second vehicle on the same builder: the System's one obstacle set
     if obstacles is None:
         obstacles, _ = track_obstacles_for(builder.alignment, params, rails=rails, fasteners=fasteners,
                                            ballast=ballast)
