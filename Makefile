@@ -51,8 +51,7 @@ check-kernels: $(STAMP)
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
 
-# Numba's cache does not see that rhs/integrate depend on the element modules: purge it after
-# editing anything under workbench/solve/ (environment.md)
+# not needed after edits: every compiled function is keyed on the hot-path signature (workbench/compile_cache.py)
 clean-cache:
 	rm -rf .cache/numba
 

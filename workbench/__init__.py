@@ -14,3 +14,8 @@ z up. See ``../shared/DESIGN.md`` for the full picture.
 """
 
 __version__ = "0.1.0"
+
+# before any workbench module compiles or loads compiled code: key Numba's cache on the hot-path signature
+from . import compile_cache as _compile_cache  # noqa: E402
+
+_compile_cache.install()
