@@ -15,7 +15,7 @@ import numpy as np
 
 from workbench.solve._jit import hot
 from workbench.solve.rhs import rhs
-from workbench.solve.run import _prepare
+from workbench.solve.evaluation import prepare as _prepare
 
 
 def cpu_name() -> str:

@@ -52,7 +52,7 @@ import scipy.linalg
 from workbench.solve import SystemBuilder, evaluate, run
 from workbench.solve._jit import hot
 from workbench.solve.rhs import rhs
-from workbench.solve.run import _prepare
+from workbench.solve.evaluation import prepare as _prepare
 from workbench.track import Alignment, Curve, Tangent, Transition
 
 V0 = 30.0          # [m/s] initial speed (assumed)

@@ -31,7 +31,7 @@ import numpy as np
 from workbench.solve._jit import hot
 from workbench.solve.layout import BODY_STATES
 from workbench.solve.rhs import rhs
-from workbench.solve.run import _prepare
+from workbench.solve.evaluation import prepare as _prepare
 from workbench.track import Alignment, RailSetup, Tangent
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.assemble import build_vehicle

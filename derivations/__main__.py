@@ -2,6 +2,8 @@
 
     python -m derivations                 write every generated file
     python -m derivations NAME ...        write only these derivations
+    python -m derivations dispatch        write only the engine dispatch (workbench/solve/generated/dispatch.py,
+                                          printed from the element types by workbench/solve/codegen.py)
     python -m derivations --check         regenerate in memory, exit 1 on any difference
     python -m derivations --check --fast  compare header hashes only (no SymPy needed)
     --out DIR                             generated folder (default workbench/kernels/generated)
@@ -16,6 +18,9 @@ import sys
 from pathlib import Path
 
 from ._hashing import GENERATED_DIR, derivation_names, read_header_hash, source_hash
+
+#: the engine dispatch: generated from workbench.solve.elements.ELEMENT_TYPES (no SymPy), checked with the kernels
+DISPATCH = "dispatch"
 
 
 def _reexec_with_fixed_hashseed() -> None:
@@ -42,11 +47,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     known = derivation_names()
-    unknown = [n for n in args.names if n not in known]
+    unknown = [n for n in args.names if n not in known and n != DISPATCH]
     if unknown:
-        parser.error(f"unknown derivation(s) {unknown}; known: {known}")
-    names = args.names or known
+        parser.error(f"unknown derivation(s) {unknown}; known: {known + [DISPATCH]}")
+    dispatch = not args.names or DISPATCH in args.names
+    names = [n for n in args.names if n != DISPATCH] if args.names else known
     out: Path = args.out
+    from workbench.solve import codegen
 
     if args.check:
         problems = []
@@ -63,9 +70,12 @@ def main(argv: list[str] | None = None) -> int:
         if not args.names:
             extra = sorted(p.stem for p in out.glob("*.py") if p.stem not in known and p.name != "__init__.py")
             problems += [f"{out / (e + '.py')}: no derivation produces this file" for e in extra]
+        if dispatch:
+            problems += codegen.check(fast=args.fast)
         for p in problems:
             print("DRIFT", p)
-        print(f"checked {len(names)} derivation(s): {'OK' if not problems else f'{len(problems)} problem(s)'}")
+        what = f"{len(names)} derivation(s)" + (" and the engine dispatch" if dispatch else "")
+        print(f"checked {what}: {'OK' if not problems else f'{len(problems)} problem(s)'}")
         return 1 if problems else 0
 
     out.mkdir(parents=True, exist_ok=True)
@@ -78,6 +88,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"wrote {target}")
         else:
             print(f"unchanged {target}")
+    if dispatch:
+        print(f"{'wrote' if codegen.write() else 'unchanged'} {codegen.GENERATED}")
     return 0
 
 

@@ -17,11 +17,12 @@ stamp of its file, the **hot-path signature**: a SHA-256 over the contents of
 * every generated kernel (``workbench/kernels/generated/*.py``, which the
   registry imports by name at run time),
 
-plus the Numba and Python versions. When the signature changes, every cached
-index of the workbench is stale: Numba finds a different stamp, ignores the
-entry, compiles afresh and overwrites it. Nothing stale can load, whatever
-``NUMBA_CACHE_DIR`` is set to (the stamp travels with the index), and no
-manual ``make clean-cache`` is needed.
+plus the Numba and Python versions. The cache entries of the workbench live in
+a folder named by the signature inside Numba's usual cache folder (whatever
+``NUMBA_CACHE_DIR`` is set to); entries of another signature are never read
+and are deleted when the new folder is first used, before anything compiles
+there, and each entry's stamp carries the signature too. Nothing stale can
+load, and no manual ``make clean-cache`` is needed.
 
 The hook is a cache locator placed first in Numba's list; it only answers for
 files inside this package and wraps the locator Numba would have chosen, so
@@ -34,7 +35,9 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import numba
@@ -121,22 +124,45 @@ def _signature(files) -> str:
 HOT_PATH_SOURCES = _hot_path_sources()
 #: SHA-256 over HOT_PATH_SOURCES (and the Numba and Python versions)
 HOT_PATH_SIGNATURE = _signature(HOT_PATH_SOURCES)
+_FOLDER_PREFIX = "workbench-"
+#: the folder, inside Numba's cache folder of each source directory, that holds this signature's entries
+CACHE_FOLDER = _FOLDER_PREFIX + HOT_PATH_SIGNATURE[:16]
 
 
 class SignedLocator(_caching._CacheLocator):
-    """Numba cache locator for workbench files: Numba's own locator, its source stamp extended by the signature."""
+    """Numba cache locator for workbench files: Numba's own locator, in a folder named by the signature.
+
+    Entries compiled under another signature live in sibling folders; they are never read (Numba unpickles
+    an index before it compares stamps, so a stale index that names a moved class would fail, not miss) and
+    are deleted when this folder is first used. The stamp carries the signature as well.
+    """
 
     _fallbacks = ()   # Numba's locator classes, set by install()
+    _pruned: set = set()
 
     def __init__(self, inner):
         self._inner = inner
         self._py_file = inner._py_file if hasattr(inner, "_py_file") else ""
+        self._path = os.path.join(inner.get_cache_path(), CACHE_FOLDER)
 
     def ensure_cache_path(self):
-        self._inner.ensure_cache_path()
+        os.makedirs(self._path, exist_ok=True)
+        tempfile.TemporaryFile(dir=self._path).close()   # writable, as Numba checks
+        parent = os.path.dirname(self._path)
+        if parent not in self._pruned:
+            self._pruned.add(parent)
+            for entry in os.listdir(parent):
+                path = os.path.join(parent, entry)
+                if entry.startswith(_FOLDER_PREFIX) and entry != CACHE_FOLDER:
+                    shutil.rmtree(path, ignore_errors=True)
+                elif entry.endswith((".nbi", ".nbc")):   # unsigned entries of a workbench before the signature
+                    try:
+                        os.remove(path)
+                    except OSError:
+                        pass
 
     def get_cache_path(self):
-        return self._inner.get_cache_path()
+        return self._path
 
     def get_source_stamp(self):
         return self._inner.get_source_stamp(), HOT_PATH_SIGNATURE

@@ -11,6 +11,7 @@ from workbench import kernels
 from workbench.failures import FastenerFailure, InitialOffsets, WheelFlangeOnRail
 from workbench.failures.initial_state import track_frame
 from workbench.solve import layout as L
+from workbench.solve.elements import SPRING_DAMPER
 from workbench.track import Alignment, Curve, RailSetup, Tangent, Transition
 from workbench.track.flexible import load_track_parameters
 from workbench.vehicle import load_vehicle
@@ -69,7 +70,8 @@ def test_fastener_events_write_the_schedule_into_every_track_pieces_lateral_spri
     for piece in names.track_pieces:
         el = system.elements[f"{piece}_lateral"]
         start = system.float_blocks["sd"][0]
-        target = start + el.row * L.SD_NFLOAT + L.SD_K + 1   # k_y of that spring in the flat buffer
+        sd = SPRING_DAMPER.floats
+        target = start + el.row * sd.n + sd["k"] + 1   # k_y of that spring in the flat buffer
         rows = np.flatnonzero(ev_i[:, L.EV_TARGET] == target)
         np.testing.assert_allclose(ev_f[rows, L.EV_TRIGGER], s, atol=0.0)
         np.testing.assert_array_equal(ev_f[rows, L.EV_VALUE], k)

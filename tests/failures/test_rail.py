@@ -7,7 +7,7 @@ import pytest
 
 from workbench.failures import HighRailFailure
 from workbench.solve import evaluate, run
-from workbench.solve import layout as L
+from workbench.solve.elements.wheel_rail import WR_RAIL_OFF as RAIL_OFF
 from workbench.track import Alignment, RailSetup, Tangent
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.assemble import build_vehicle, vehicle_channels
@@ -28,11 +28,11 @@ def test_removed_rail_factor_scales_that_rails_contact_force_only(tangent):
     system, names = build_vehicle(tpl, track, s0=S0, speed=SPEED)
     base = evaluate(system)
     row = system.elements[names.wheel_rail[0]].row
-    system.arrays.wr_f[row, L.WR_RAIL_OFF] = 0.25   # three quarters of the left rail's contact remain
+    system.arrays.wr_f[row, RAIL_OFF] = 0.25   # three quarters of the left rail's contact remain
     scaled = evaluate(system)
-    system.arrays.wr_f[row, L.WR_RAIL_OFF] = 1.0    # no left rail
+    system.arrays.wr_f[row, RAIL_OFF] = 1.0    # no left rail
     gone = evaluate(system)
-    system.arrays.wr_f[row, L.WR_RAIL_OFF] = 0.0
+    system.arrays.wr_f[row, RAIL_OFF] = 0.0
     wr = names.wheel_rail[0]
     for q in ("Q_N", "Y_N", "X_N"):
         # the whole contact force of that rail is multiplied by (1 - value), to round-off; the other rail

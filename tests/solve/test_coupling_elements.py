@@ -16,7 +16,7 @@ from workbench import coupling
 from workbench.coupling import evaluate as cev
 from workbench.params import ParameterError
 from workbench.solve import SystemBuilder, run
-from workbench.solve.run import evaluate
+from workbench.solve import evaluate
 
 CS = coupling.load("etr500_screw_coupling")
 OC = coupling.load("overturning_coupler")

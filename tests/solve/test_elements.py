@@ -119,10 +119,11 @@ def _key(type_name):
 
 
 def _forces(system, arrays, y):
-    from workbench.solve.layout import K_F, K_M, make_work
+    from workbench.solve.evaluation import make_work
+    from workbench.solve.layout import K_F, K_M
     from workbench.solve.rhs import rhs
 
-    W = make_work(system.n_bodies, len(system.output_names))
+    W = make_work(arrays, len(system.output_names))
     rhs(0.0, np.array(y), np.zeros_like(y), arrays, W)
     return W.kin[:, K_F:K_F + 3].copy(), W.kin[:, K_M:K_M + 3].copy()
 

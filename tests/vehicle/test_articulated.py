@@ -18,7 +18,7 @@ from workbench.config import quick_mode
 from workbench.coupling.evaluate import articulation_joint
 from workbench.params import ParameterError
 from workbench.solve import SystemBuilder, run
-from workbench.solve.run import evaluate
+from workbench.solve import evaluate
 from workbench.track import Alignment, Curve, Tangent, Transition
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.articulated import add_articulation

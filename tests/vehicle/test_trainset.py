@@ -16,7 +16,7 @@ from workbench import coupling
 from workbench.config import quick_mode
 from workbench.params import ParameterError
 from workbench.solve import run
-from workbench.solve.run import evaluate
+from workbench.solve import evaluate
 from workbench.track import Alignment, Curve, Tangent
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.trainset import available_trainsets, build_trainset, load_trainset, placement

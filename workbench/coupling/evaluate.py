@@ -120,14 +120,15 @@ def buffer_pair(pair: BufferPair, p1, p2, v1, v2, w1, w2, R1, R2, x2: float) -> 
     """
     kin = _kin(p1, p2, v1, v2, w1, w2, R1, R2)
     overlap_name, force_name = pair.kernel_names
-    L1, L2, R_h = pair.params()[:3]
-    delta, ddelta, u, w = kernels.get(overlap_name).function(*kin, L1, L2, R_h)
+    overlap = kernels.get(overlap_name)
+    delta, ddelta, u, w = overlap.function(*kin, *overlap.parameter_values(pair))
     x1 = delta - x2
     f1 = characteristic_value(*pair.ahead.characteristic.arrays(), x1)
     f2 = characteristic_value(*pair.behind.characteristic.arrays(), x2)
     F1, M1, M2, Q = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
-    x2dot, N, T, delta, contact = kernels.get(force_name).function(
-        *kin, x2, f1, f2, pair.ahead.damping, pair.behind.damping, *pair.params(), F1, M1, M2, Q)
+    force = kernels.get(force_name)
+    x2dot, N, T, delta, contact = force.function(
+        *kin, x2, f1, f2, pair.ahead.damping, pair.behind.damping, *force.parameter_values(pair), F1, M1, M2, Q)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, M1, M2,
                   {"buffer_force_N": N, "friction_force_N": T, "overlap_m": delta, "overlap_rate_m_s": ddelta,
                    "x1_m": x1, "x2_m": x2, "x2_rate_m_s": x2dot, "contact": bool(contact),
@@ -149,17 +150,19 @@ def centre_coupler(c: CentreCoupler, p1, p2, v1, v2, w1, w2, R1, R2) -> Wrench:
     """
     kin = _kin(p1, p2, v1, v2, w1, w2, R1, R2)
     q, qd = np.zeros(5), np.zeros(5)
-    kernels.get("centre_coupler_deflections").function(*kin, c.length, c.pivot_to_buffer_beam, EPS_LENGTH, q, qd)
-    g = c.draw_gear
-    s = min(abs(q[0]), g.travel)
-    S = kernels.get("coupler_pair_force").function(q[0], qd[0], float(g.loading(s)), float(g.unloading(s)), 0.0,
-                                                   g.travel, g.switch_velocity, g.stop_stiffness)
+    deflections = kernels.get("centre_coupler_deflections")
+    deflections.function(*kin, *deflections.parameter_values(c, eps=EPS_LENGTH), q, qd)
+    gear = c.draw_gear
+    s = min(abs(q[0]), gear.travel)
+    pair_force = kernels.get("coupler_pair_force")
+    S = pair_force.function(q[0], qd[0], float(gear.loading(s)), float(gear.unloading(s)),
+                            *pair_force.parameter_values(gear, g=0.0))
     Q = np.array([S,
                   c.lateral(q[1]) + c.lateral_damping * qd[1], c.vertical(q[2]),
                   c.lateral(q[3]) + c.lateral_damping * qd[3], c.vertical(q[4])])
     F1, M1, M2 = np.zeros(3), np.zeros(3), np.zeros(3)
-    kernels.get("centre_coupler_force").function(*_pos(p1, p2, R1, R2), *Q, c.length, c.pivot_to_buffer_beam,
-                                                 EPS_LENGTH, F1, M1, M2)
+    force = kernels.get("centre_coupler_force")
+    force.function(*_pos(p1, p2, R1, R2), *Q, *force.parameter_values(c, eps=EPS_LENGTH), F1, M1, M2)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, M1, M2,
                   {"coupler_force_N": S, "deflections": q, "deflection_rates": qd, "generalized_forces": Q})
 
@@ -177,7 +180,8 @@ def overturning_coupler(c: OverturningCoupler, p1, p2, v1, v2, w1, w2, R1, R2) -
     """
     kin = _kin(p1, p2, v1, v2, w1, w2, R1, R2)
     F1, M1, M2, d = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(6)
-    V = kernels.get("overturning_coupler_force").function(*kin, *c.params(), F1, M1, M2, d)
+    force = kernels.get("overturning_coupler_force")
+    V = force.function(*kin, *force.parameter_values(c), F1, M1, M2, d)
     R1 = np.asarray(R1, float)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, M1, M2,
                   {"deflections": d, "elastic_energy_J": V, "coupler_force_N": -float(R1[:, 0] @ F1)})
@@ -197,14 +201,18 @@ def drawbar(b: Drawbar, p1, p2, v1, v2, w1, w2, R1, R2) -> Wrench:
     """
     kin = _kin(p1, p2, v1, v2, w1, w2, R1, R2)
     q, qd = np.zeros(5), np.zeros(5)
-    kernels.get("drawbar_deflections").function(*kin, b.length, EPS_LENGTH, q, qd)
-    g = b.draft_gears
-    dx, _ = kernels.get("coupler_gap_deflection").function(q[0], qd[0], b.slack)
-    s = min(abs(dx), g.travel)
-    S = kernels.get("coupler_pair_force").function(q[0], qd[0], float(g.loading(s)), float(g.unloading(s)),
-                                                   b.slack, g.travel, g.switch_velocity, g.stop_stiffness)
+    deflections = kernels.get("drawbar_deflections")
+    deflections.function(*kin, *deflections.parameter_values(b, eps=EPS_LENGTH), q, qd)
+    gear = b.draft_gears
+    gap = kernels.get("coupler_gap_deflection")
+    dx, _ = gap.function(q[0], qd[0], *gap.parameter_values(b))
+    s = min(abs(dx), gear.travel)
+    pair_force = kernels.get("coupler_pair_force")
+    S = pair_force.function(q[0], qd[0], float(gear.loading(s)), float(gear.unloading(s)),
+                            *pair_force.parameter_values(b, gear))
     F1, M1, M2 = np.zeros(3), np.zeros(3), np.zeros(3)
-    stops = kernels.get("drawbar_force").function(*_pos(p1, p2, R1, R2), S, *b.params(), EPS_LENGTH, F1, M1, M2)
+    force = kernels.get("drawbar_force")
+    stops = force.function(*_pos(p1, p2, R1, R2), S, *force.parameter_values(b, eps=EPS_LENGTH), F1, M1, M2)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, M1, M2,
                   {"coupler_force_N": S, "deflections": q, "deflection_rates": qd, "stop_moments_N_m": stops})
 
@@ -220,7 +228,8 @@ def articulation_joint(j: ArticulationJoint, p1, p2, v1, v2, w1, R1) -> Wrench:
     """
     args = tuple(float(x) for x in np.concatenate([np.ravel(a) for a in (p1, p2, v1, v2, w1, R1)]))
     F1, M1, M2, d = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
-    V = kernels.get("articulation_joint_force").function(*args, *j.params(), F1, M1, M2, d)
+    force = kernels.get("articulation_joint_force")
+    V = force.function(*args, *force.parameter_values(j), F1, M1, M2, d)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, M1, M2,
                   {"deflection_m": d, "elastic_energy_J": V})
 
@@ -232,7 +241,8 @@ def intercarbody_damper(d: InterCarbodyDamper, p1, p2, v1, v2) -> Wrench:
     """
     args = tuple(float(x) for x in np.concatenate([np.ravel(a) for a in (p1, p2, v1, v2)]))
     F1 = np.zeros(3)
-    F, L, Ld = kernels.get("articulation_damper_force").function(*args, *d.params(EPS_LENGTH), F1)
+    force = kernels.get("articulation_damper_force")
+    F, L, Ld = force.function(*args, *force.parameter_values(d, eps=EPS_LENGTH), F1)
     return Wrench(np.asarray(p1, float), np.asarray(p2, float), F1, _zero3(), _zero3(),
                   {"damper_force_N": F, "length_m": L, "extension_rate_m_s": Ld})
 

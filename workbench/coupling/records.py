@@ -194,11 +194,41 @@ class BufferPair:
         """(overlap kernel, force kernel) of this arrangement."""
         return f"buffer_pair_{self.arrangement}_overlap", f"buffer_pair_{self.arrangement}_force"
 
-    def params(self) -> tuple:
-        """Kernel parameters (L1, L2, R_h, b_h, h_h, mu, v_eps)."""
-        h = self.heads
-        return (self.ahead.length, self.behind.length, h.convex_radius, h.half_width, h.half_height,
-                h.friction, h.slip_velocity)
+    # the force kernel's parameters by their symbol names (kernels.get(kernel_names[1]).params)
+    @property
+    def L1(self) -> float:
+        """Free length of the buffer on car 1 [m]."""
+        return self.ahead.length
+
+    @property
+    def L2(self) -> float:
+        """Free length of the buffer on car 2 [m]."""
+        return self.behind.length
+
+    @property
+    def R_h(self) -> float:
+        """Convex head radius [m]."""
+        return self.heads.convex_radius
+
+    @property
+    def b_h(self) -> float:
+        """Half width of the flat head plate [m]."""
+        return self.heads.half_width
+
+    @property
+    def h_h(self) -> float:
+        """Half height of the flat head plate [m]."""
+        return self.heads.half_height
+
+    @property
+    def mu(self) -> float:
+        """Friction coefficient between the heads [-]."""
+        return self.heads.friction
+
+    @property
+    def v_eps(self) -> float:
+        """Regularisation velocity of the head friction [m/s]."""
+        return self.heads.slip_velocity
 
     def static_deformations(self, force: float) -> tuple[float, float]:
         """(x1, x2): deformations of the two buffers carrying ``force`` [N] at rest [m]."""
@@ -399,6 +429,17 @@ class CentreCoupler(_Sourced):
                                      f"below pivot_to_buffer_beam {self.pivot_to_buffer_beam:g} m (an offset "
                                      "l_bb sin(angle) cannot exceed l_bb)", "m")
 
+    # kernel symbols of centre_coupler_deflections / centre_coupler_force
+    @property
+    def L0(self) -> float:
+        """Pivot-to-pivot length in the coupled state [m]."""
+        return self.length
+
+    @property
+    def l_bb(self) -> float:
+        """Pivot to buffer beam [m]."""
+        return self.pivot_to_buffer_beam
+
     def intercarbody_deflection(self, offset: float) -> float:
         """Lateral offset of two parallel carbodies [m] at which the bar's buffer-beam offset is ``offset`` [m].
 
@@ -456,10 +497,10 @@ class OverturningCoupler(_Sourced):
         """Lateral free play of the swing, l_s sin(psi_free) [m]."""
         return self.swing_arm * math.sin(self.yaw_free)
 
-    def params(self) -> tuple:
-        """Kernel parameters of ``overturning_coupler_force``."""
-        return (self.k_x, self.k_y, self.k_z, self.k_roll, self.k_pitch, self.k_yaw, self.y_free, self.yaw_free,
-                self.c_x, self.c_y, self.c_z)
+    @property
+    def psi_free(self) -> float:
+        """Free yaw swing [rad] (kernel symbol of ``yaw_free``)."""
+        return self.yaw_free
 
 
 @dataclass(frozen=True)
@@ -509,9 +550,31 @@ class Drawbar(_Sourced):
         object.__setattr__(self, "pitch_free", in_range(f"{n}.pitch_free", self.pitch_free, 0.0, math.pi / 2,
                                                         unit="rad"))
 
-    def params(self) -> tuple:
-        """Kernel parameters of ``drawbar_force`` except eps: (L0, l_bar, K_tr, gamma_yaw, gamma_pitch)."""
-        return (self.length, self.length, self.K_tr, self.yaw_free, self.pitch_free)
+    # kernel symbols of drawbar_force and coupler_pair_force
+    @property
+    def L0(self) -> float:
+        """Tail-to-tail length in the coupled state [m]."""
+        return self.length
+
+    @property
+    def l_bar(self) -> float:
+        """Lever of the yoke stops, eq. (7): the bar length [m]."""
+        return self.length
+
+    @property
+    def gamma_yaw(self) -> float:
+        """Free yaw angle of the yoke stops [rad]."""
+        return self.yaw_free
+
+    @property
+    def gamma_pitch(self) -> float:
+        """Free pitch angle of the yoke stops [rad]."""
+        return self.pitch_free
+
+    @property
+    def g(self) -> float:
+        """Total slack of the coupling [m]."""
+        return self.slack
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -546,9 +609,6 @@ class ArticulationJoint(_Sourced):
         for k in ("c_x", "c_y", "c_z"):
             object.__setattr__(self, k, non_negative(k, getattr(self, k), "N s/m"))
         object.__setattr__(self, "height", positive("height", self.height, "m"))
-
-    def params(self) -> tuple:
-        return (self.k_x, self.k_y, self.k_z, self.c_x, self.c_y, self.c_z)
 
 
 @dataclass(frozen=True)
@@ -597,8 +657,10 @@ class InterCarbodyDamper(_Sourced):
             p.setflags(write=False)
             object.__setattr__(self, k, p)
 
-    def params(self, eps: float) -> tuple:
-        return (self.c1, self.c2, self.knee_velocity, self.scale, eps)
+    @property
+    def v_k(self) -> float:
+        """Knee velocity [m/s] (kernel symbol of ``knee_velocity``)."""
+        return self.knee_velocity
 
     def force(self, rate):
         """Damper force [N], > 0 in extension, at extension rate ``rate`` [m/s] (vectorised)."""

@@ -31,6 +31,24 @@ class Kernel:
     doc: str
     source: str
 
+    def parameter_values(self, *records, **given) -> tuple:
+        """The kernel's parameters in its order, by name: from ``given``, else the first record with that attribute.
+
+        Records (frozen dataclasses) name their attributes after the kernel's symbols, so no positional
+        list of parameters is kept by hand anywhere (``Kernel.params`` is the one order).
+        """
+        values = []
+        for p in self.params:
+            if p in given:
+                values.append(float(given[p]))
+                continue
+            holder = next((r for r in records if hasattr(r, p)), None)
+            if holder is None:
+                raise KeyError(f"{self.name}: no value for parameter {p!r} (records: "
+                               f"{', '.join(type(r).__name__ for r in records) or 'none'}; given: {sorted(given)})")
+            values.append(float(getattr(holder, p)))
+        return tuple(values)
+
     def __call__(self, *args):
         """Call from Python; array outputs are allocated and returned after any scalars."""
         expected = len(self.inputs) + len(self.params)

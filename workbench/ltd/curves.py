@@ -127,6 +127,22 @@ class DraftGearCurve:
         """Stroke at the end of the curves, where the end stop begins [m]."""
         return float(self.stroke_load[-1])
 
+    # kernel symbols of draft_gear_force / coupler_pair_force
+    @property
+    def x_max(self) -> float:
+        """Travel [m] (kernel symbol)."""
+        return self.travel
+
+    @property
+    def ev(self) -> float:
+        """Switch velocity [m/s] (kernel symbol)."""
+        return self.switch_velocity
+
+    @property
+    def k_stop(self) -> float:
+        """End-stop stiffness [N/m] (kernel symbol)."""
+        return self.stop_stiffness
+
     def loading(self, s):
         """f_l at stroke magnitude s [m] (clamped at the travel) [N]."""
         return np.interp(np.minimum(np.abs(s), self.travel), self.stroke_load, self.force_load)

@@ -31,10 +31,13 @@ Right-hand side
     bodies), then Newton-Euler. No Python objects, no allocation per
     evaluation; scratch arrays are allocated once per run.
 Extension point
-    A further element type (wheel-rail contact, track-mounted obstacles) is
-    one more module under :mod:`.elements` with its tables and one more line
-    in :func:`.rhs.rhs`; empty tables cost nothing; nothing else changes (see
-    the :mod:`.rhs` docstring for the three steps).
+    A further element type (a containment wall, a guidance contact) is one
+    module under :mod:`.elements` that owns its whole contract (named
+    columns, outputs, event parameters, compiled ``evaluate``, public
+    ``add``) plus one entry in :data:`.elements.ELEMENT_TYPES`; the System
+    record, the run scratch and the element loop of the right-hand side are
+    generated from that list (:mod:`.codegen`, ``python -m derivations
+    dispatch``); empty tables cost one loop test.
 Integrators
     Compiled fixed-step RK4 and adaptive Dormand-Prince 5(4) (:mod:`.integrate`).
     Steps land on output and event times; events switch any element state
@@ -66,7 +69,8 @@ activate, set a parameter, record), ``build``;
 
 from .builder import System, SystemBuilder, quaternion_from_euler
 from .curves import two_stage_characteristic
-from .run import DivergenceError, Evaluation, RunResult, evaluate, output_times, run
+from .evaluation import Evaluation, evaluate
+from .run import DivergenceError, RunResult, output_times, run
 
 __all__ = ["DivergenceError", "Evaluation", "RunResult", "System", "SystemBuilder", "evaluate", "output_times",
            "quaternion_from_euler", "run", "two_stage_characteristic"]

@@ -34,24 +34,22 @@ import numpy as np
 from .. import params as _p
 from ..kernels import get as _kernel
 from ..track.alignment import Alignment, STANDARD_GRAVITY, Tangent
+from . import checks
 from . import curves as _curves
 from . import layout as L
-from .elements import buffer_pair as _buffer_pair
-from .elements import centre_coupler as _centre_coupler
-from .elements import drawbar as _drawbar
-from .elements import overturning_coupler as _overturning_coupler
-from .elements import screw_coupler as _screw_coupler
-from .elements import (ANTI_ROLL_BAR, BUMPSTOP, ELEMENT_TYPES, FRICTION, SERIES_SPRING_DAMPER, SPRING_DAMPER,
-                       TRACTION_ROD, WHEEL_RAIL)
-from .elements import OBSTACLE
+from .element_type import ElementType, Row
+from .elements import (ELEMENT_TYPES, anti_roll_bar, buffer_pair, bumpstop, centre_coupler, drawbar, friction,
+                       obstacle, overturning_coupler, screw_coupler, series_spring_damper, spring_damper, traction_rod,
+                       wheel_rail)
+from .evaluation import evaluate
+from .generated.dispatch import SystemArrays
 from .integrate import BODY_CHANNELS, N_ENERGY_CHANNELS
 
-GROUND = "ground"
+GROUND = checks.GROUND
 BODY_CHANNEL_NAMES = ("x_m", "y_m", "z_m", "yaw_rad", "pitch_rad", "roll_rad", "vx_m_per_s", "vy_m_per_s",
                       "vz_m_per_s", "omega_x_rad_per_s", "omega_y_rad_per_s", "omega_z_rad_per_s")
 ENERGY_CHANNEL_NAMES = ("kinetic_energy_J", "gravity_energy_J", "elastic_energy_J", "dissipated_energy_J",
                         "support_work_J", "event_energy_J", "energy_balance_J")
-AXIS_NAMES = {"x": 0, "y": 1, "z": 2}
 assert len(BODY_CHANNEL_NAMES) == BODY_CHANNELS and len(ENERGY_CHANNEL_NAMES) == N_ENERGY_CHANNELS
 
 #: default straight track when the builder gets no alignment (10 km, continued beyond its ends)
@@ -97,7 +95,7 @@ class System:
         The track the bodies are projected on.
     """
 
-    arrays: L.SystemArrays
+    arrays: SystemArrays
     body_names: tuple
     elements: dict
     output_names: tuple
@@ -124,7 +122,7 @@ class System:
         except ValueError:
             raise KeyError(f"no body {name!r}; bodies: {', '.join(self.body_names)}") from None
 
-    def mutable_copy(self) -> L.SystemArrays:
+    def mutable_copy(self) -> SystemArrays:
         """Arrays for one run: the tables events may change are copies, the float views rebuilt on them."""
         a = self.arrays
         fbuf = a.fbuf.copy()
@@ -133,13 +131,6 @@ class System:
             start, rows, cols = self.float_blocks[t.key]
             views[f"{t.key}_f"] = fbuf[start:start + rows * cols].reshape(rows, cols)
         return a._replace(fbuf=fbuf, ev_i=a.ev_i.copy(), ev_f=a.ev_f.copy(), **views)
-
-
-def _vector(name: str, value, n: int = 3, unit: str = "") -> np.ndarray:
-    arr = np.asarray(value, dtype=float).ravel() if value is not None else None
-    if arr is None or arr.size != n or not np.all(np.isfinite(arr)):
-        raise _p.ParameterError(name, value, f"{n} finite numbers", unit)
-    return arr
 
 
 def _inertia(name: str, value) -> np.ndarray:
@@ -162,32 +153,6 @@ def _inertia(name: str, value) -> np.ndarray:
         raise _p.ParameterError(name, value, "positive definite with principal moments satisfying "
                                 "I1 + I2 >= I3 (a physical mass distribution)", "kg m^2")
     return np.array([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]])
-
-
-def _rotation(name: str, value) -> np.ndarray:
-    if value is None:
-        return np.eye(3)
-    a = np.asarray(value, dtype=float)
-    # orthonormal to round-off of typed-in matrices (1e-9), proper (det +1)
-    if a.shape != (3, 3) or not np.allclose(a.T @ a, np.eye(3), atol=1e-9) or np.linalg.det(a) < 0.0:
-        raise _p.ParameterError(name, value, "a 3x3 rotation matrix (orthonormal columns, det +1): "
-                                "column k = element axis k in the reference frame")
-    return a
-
-
-def _axis_index(name: str, value) -> int:
-    if isinstance(value, str) and value.lower() in AXIS_NAMES:
-        return AXIS_NAMES[value.lower()]
-    if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and 0 <= int(value) <= 2:
-        return int(value)
-    raise _p.ParameterError(name, value, "'x', 'y', 'z' or 0, 1, 2 (an element axis)")
-
-
-def _clearance(name: str, value) -> float:
-    x = _p._as_float(name, value, "m")
-    if not (x >= 0.0):
-        raise _p.ParameterError(name, value, ">= 0 (math.inf: no stop on that side)", "m")
-    return x
 
 
 def quaternion_from_euler(yaw: float, pitch: float, roll: float) -> np.ndarray:
@@ -215,7 +180,7 @@ class _Element:
     body_i: str
     body_j: str
     relax: tuple = ()          # (float column, output index) pairs: L0 from the initial configuration
-    source: tuple | None = None  # friction: (element, output)
+    output_ref: tuple | None = None  # (int column, what, (element, output)): a flat eout index resolved at build
     state0: tuple = ()         # initial values of the internal states (default 0)
 
 
@@ -251,14 +216,12 @@ class SystemBuilder:
         if not isinstance(alignment, Alignment):
             raise _p.ParameterError("alignment", type(alignment).__name__, "a workbench.track.Alignment or None")
         self.alignment = alignment
-        self.gravity = _vector("gravity", gravity, 3, "m/s^2")
+        self.gravity = checks.vector("gravity", gravity, 3, "m/s^2")
         self._bodies: list[_Body] = []
         self._elements: list[_Element] = []
         self._curves: list[tuple] = []
         self._events: list[_Event] = []
-        self._wr_tables: list = []   # ContactTable2D objects of the wheel-rail elements (identity-shared)
-        self._obstacles = None       # the System's one ObstacleSet (add_obstacle_contact)
-        self._ob_candidates: dict = {}  # obstacle element name -> ContactCandidate
+        self._stores: dict = {t.key: {} for t in ELEMENT_TYPES}   # per element type: what its add() collects
 
     # ----------------------------------------------------------------------------------------- bodies, curves
     def add_body(self, name: str, mass: float, inertia, r0=(0.0, 0.0, 0.0), q0=(1.0, 0.0, 0.0, 0.0),
@@ -289,12 +252,12 @@ class SystemBuilder:
             raise _p.ParameterError("name", name, f"a non-empty string other than {GROUND!r}")
         if any(b.name == name for b in self._bodies):
             raise _p.ParameterError("name", name, "unique among the bodies")
-        q = _vector(f"{name}.q0", q0, 4)
+        q = checks.vector(f"{name}.q0", q0, 4)
         if abs(np.linalg.norm(q) - 1.0) > 1e-6:
             raise _p.ParameterError(f"{name}.q0", tuple(q0), "a unit quaternion (|q| = 1 within 1e-6)")
         self._bodies.append(_Body(name, _p.positive(f"{name}.mass", mass, "kg"), _inertia(f"{name}.inertia", inertia),
-                                  _vector(f"{name}.r0", r0, 3, "m"), q / np.linalg.norm(q),
-                                  _vector(f"{name}.v0", v0, 3, "m/s"), _vector(f"{name}.omega0", omega0, 3, "rad/s")))
+                                  checks.vector(f"{name}.r0", r0, 3, "m"), q / np.linalg.norm(q),
+                                  checks.vector(f"{name}.v0", v0, 3, "m/s"), checks.vector(f"{name}.omega0", omega0, 3, "rad/s")))
         return len(self._bodies) - 1
 
     def initial_pose(self, body) -> tuple[np.ndarray, np.ndarray]:
@@ -303,7 +266,7 @@ class SystemBuilder:
         ``body``: its name or index (a ParameterError lists the known bodies otherwise). Copies: changing
         them changes nothing in the builder.
         """
-        name = self._body_ref("body", body)
+        name = self.body_ref("body", body)
         if name == GROUND:
             raise _p.ParameterError("body", body, "a body added before (the ground has no initial pose)")
         rec = next(b for b in self._bodies if b.name == name)
@@ -312,7 +275,7 @@ class SystemBuilder:
     @property
     def obstacles(self):
         """The System's one :class:`~workbench.contact.obstacles.ObstacleSet` (None until obstacle contact is added)."""
-        return self._obstacles
+        return obstacle.obstacle_set(self)
 
     def add_curve(self, x, y, extrapolation: str = "linear") -> int:
         """Add a piecewise-linear characteristic y(x); returns its id for the element adders.
@@ -330,8 +293,17 @@ class SystemBuilder:
         self._curves.append((xa, ya, mode))
         return len(self._curves) - 1
 
-    # -------------------------------------------------------------------------------------------- helpers
-    def _body_ref(self, what: str, ref) -> str:
+    def curve_data(self, curve: int) -> tuple:
+        """(x, y, extrapolation mode) of a curve added before (copies of the arrays)."""
+        c = self.curve_ref("curve", curve)
+        if c < 0:
+            raise _p.ParameterError("curve", curve, "a curve id from add_curve")
+        x, y, mode = self._curves[c]
+        return x.copy(), y.copy(), mode
+
+    # ------------------------------------------------------------------------------------- references, rows
+    def body_ref(self, what: str, ref) -> str:
+        """Name of a body reference (name, index, or ``"ground"``/None/-1); ParameterError listing the bodies."""
         if ref is None or ref == GROUND or (isinstance(ref, int) and not isinstance(ref, bool) and ref == -1):
             return GROUND
         if isinstance(ref, (int, np.integer)) and not isinstance(ref, bool) and 0 <= ref < len(self._bodies):
@@ -341,30 +313,59 @@ class SystemBuilder:
         known = ", ".join(b.name for b in self._bodies) or "(none yet)"
         raise _p.ParameterError(what, ref, f"a body added before ('ground' or one of: {known})")
 
-    def _curve_ref(self, what: str, ref) -> int:
+    def curve_ref(self, what: str, ref) -> int:
+        """Curve id (-1 for None) of a curve added before."""
         if ref is None:
             return -1
         if isinstance(ref, (int, np.integer)) and not isinstance(ref, bool) and 0 <= ref < len(self._curves):
             return int(ref)
         raise _p.ParameterError(what, ref, f"None or a curve id from add_curve (0 .. {len(self._curves) - 1})")
 
-    def _damper_curve(self, what: str, ref) -> int:
-        c = self._curve_ref(what, ref)
+    def damper_curve(self, what: str, ref) -> int:
+        """Curve id of a passive damper law (non-decreasing through the origin), -1 for None."""
+        c = self.curve_ref(what, ref)
         if c >= 0 and not _curves.is_non_decreasing_through_origin(*self._curves[c]):
             raise _p.ParameterError(what, ref, "a passive damper law: non-decreasing and through (0, 0)")
         return c
 
-    def _check_name(self, name):
+    def type_store(self, etype: ElementType) -> dict:
+        """The mutable dict where an element type's ``add`` keeps what its System arrays are built from."""
+        try:
+            return self._stores[etype.key]
+        except (KeyError, AttributeError):
+            raise _p.ParameterError("etype", getattr(etype, "name", etype), "one of the engine's ELEMENT_TYPES: "
+                                    + ", ".join(t.name for t in ELEMENT_TYPES)) from None
+
+    def new_row(self, etype: ElementType, name: str, body_i, point_i, body_j, point_j, *, frame: str = "i",
+                axes=None, ground: str = "fixed") -> Row:
+        """A new element row with its common columns checked and filled (see :mod:`.element_type`).
+
+        Parameters
+        ----------
+        etype : ElementType
+            One of :data:`.elements.ELEMENT_TYPES`.
+        name : str
+            Unique element name.
+        body_i, body_j : str
+            Body references (``"ground"`` for the fixed ground); they must differ.
+        point_i, point_j : sequence of 3 float
+            Attachment points in the body frames [m] (a track-following ground point: in the track frame).
+        frame : {"i", "j", "global"}
+            Reference frame of the element axes.
+        axes : 3x3 rotation or None
+            Element axes (columns) in the reference frame.
+        ground : {"fixed", "track"}
+            With body_i = "ground": a fixed point, or one that follows the track at body j's projected s.
+
+        The element's ``add`` then sets its own columns by name and calls :meth:`append_row`.
+        """
+        self.type_store(etype)
         if not isinstance(name, str) or not name:
             raise _p.ParameterError("name", name, "a non-empty string")
         if any(e.name == name for e in self._elements):
             raise _p.ParameterError("name", name, "unique among the elements")
-
-    def _common(self, name, etype, body_i, point_i, body_j, point_j, frame, axes, ground):
-        """Common int and float columns of a new element row."""
-        self._check_name(name)
-        bi = self._body_ref(f"{name}.body_i", body_i)
-        bj = self._body_ref(f"{name}.body_j", body_j)
+        bi = self.body_ref(f"{name}.body_i", body_i)
+        bj = self.body_ref(f"{name}.body_j", body_j)
         if bi == bj:
             raise _p.ParameterError(f"{name}.body_j", body_j, f"a body other than body_i = {bi!r}")
         frame_code = L.FRAME_CODES.get(_p.choice(f"{name}.frame", frame, ("i", "j", "global")))
@@ -381,502 +382,57 @@ class SystemBuilder:
         ints[L.GROUND] = ground_code
         ints[L.STATE] = -1
         floats[L.ACTIVE] = 1.0
-        floats[L.POINT_I:L.POINT_I + 3] = _vector(f"{name}.point_i", point_i, 3, "m")
-        floats[L.POINT_J:L.POINT_J + 3] = _vector(f"{name}.point_j", point_j, 3, "m")
-        floats[L.AXES:L.AXES + 9] = _rotation(f"{name}.axes", axes).ravel()
-        return bi, bj, ints, floats
+        floats[L.POINT_I:L.POINT_I + 3] = checks.vector(f"{name}.point_i", point_i, 3, "m")
+        floats[L.POINT_J:L.POINT_J + 3] = checks.vector(f"{name}.point_j", point_j, 3, "m")
+        floats[L.AXES:L.AXES + 9] = checks.rotation(f"{name}.axes", axes).ravel()
+        return Row(etype, name, bi, bj, ints, floats)
 
-    def _add_row(self, name, etype, bi, bj, ints, floats, relax=(), source=None, state0=()) -> str:
-        """Append a packed element row (for element types added on top of the engine).
+    def append_row(self, row: Row, *, relax=(), output_ref=None, state0=()) -> str:
+        """Add a filled row to the System; returns the element name.
 
-        ``state0``: initial values of the element's internal states (default all 0).
+        Parameters
+        ----------
+        row : Row
+            From :meth:`new_row`.
+        relax : sequence of (float column, output index)
+            Columns set at build time from the element's outputs in the initial configuration
+            (free offsets and lengths left to the start).
+        output_ref : (int column name, parameter name, (element, output)), optional
+            An int column that receives the flat index of another element's output (resolved at build;
+            the element must be of a type evaluated before this one).
+        state0 : sequence of float
+            Initial values of the element's internal states (default all 0).
         """
+        if not isinstance(row, Row):
+            raise _p.ParameterError("row", type(row).__name__, "a Row from SystemBuilder.new_row")
+        if any(e.name == row.name for e in self._elements):
+            raise _p.ParameterError("name", row.name, "unique among the elements")
+        etype = row.etype
         state0 = tuple(float(v) for v in state0)
         if state0 and len(state0) != etype.n_states:
-            raise _p.ParameterError(f"{name}.state0", state0, f"{etype.n_states} initial internal state values")
-        self._elements.append(_Element(name, etype, ints, floats, bi, bj, tuple(relax), source, state0))
-        return name
+            raise _p.ParameterError(f"{row.name}.state0", state0, f"{etype.n_states} initial internal state values")
+        self._elements.append(_Element(row.name, etype, row.ints, row.floats, row.body_i, row.body_j,
+                                       tuple(relax), output_ref, state0))
+        return row.name
 
-    # inter-vehicle elements (car 1 = body_1 ahead, car 2 = body_2 behind); documented in their modules
-    add_screw_coupler = _screw_coupler.add_to_builder
-    add_buffer_pair = _buffer_pair.add_to_builder
-    add_overturning_coupler = _overturning_coupler.add_to_builder
-    add_centre_coupler = _centre_coupler.add_to_builder
-    add_drawbar = _drawbar.add_to_builder
-
-    @staticmethod
-    def _three(name, value, unit, check=_p.non_negative):
-        vals = np.broadcast_to(np.asarray(value, dtype=float), (3,)) if np.ndim(value) == 0 else value
-        if len(vals) != 3:
-            raise _p.ParameterError(name, value, "a number or 3 numbers (element axes x, y, z)", unit)
-        return [check(f"{name}[{k}]", float(v), unit) for k, v in enumerate(vals)]
-
-    # ------------------------------------------------------------------------------------------- elements
-    def add_spring_damper(self, name, body_i, point_i, body_j, point_j, *, stiffness=0.0, damping=0.0,
-                          stiffness_curves=(None, None, None), damping_curves=(None, None, None),
-                          free_offset=None, frame="i", axes=None, ground="fixed") -> str:
-        """Spring and damper along up to three element axes (see :mod:`.elements.spring_damper`).
-
-        Parameters
-        ----------
-        name : str
-            Unique element name; channels ``<name>_force_x_N`` ... ``<name>_deflection_z_m``.
-        body_i, body_j : str
-            Body names (``"ground"`` for the fixed ground).
-        point_i, point_j : sequence of 3 float
-            Attachment points in the bodies' frames [m].
-        stiffness : float or 3 floats
-            Linear stiffness per element axis [N/m], >= 0 (0: none).
-        damping : float or 3 floats
-            Linear damping per element axis [N s/m], >= 0.
-        stiffness_curves, damping_curves : 3 curve ids or None
-            Tabulated force vs deflection [N vs m] and force vs deflection
-            rate [N vs m/s] per axis, added to the linear parts. Damper curves
-            must be passive (non-decreasing through the origin).
-        free_offset : 3 floats or None
-            Deflection origin L0 per axis [m]; None: the initial configuration.
-        frame : {"i", "j", "global"}
-            Reference frame of the element axes.
-        axes : 3x3 rotation or None
-            Element axes (columns) in the reference frame; None: identity.
-        ground : {"fixed", "track"}
-            With body_i = "ground": a fixed point, or one that follows the
-            track at body j's projected s (point_i in the track frame; the
-            element axes then refer to the track frame).
-        """
-        bi, bj, ints, floats = self._common(name, SPRING_DAMPER, body_i, point_i, body_j, point_j, frame, axes,
-                                            ground)
-        floats[L.SD_K:L.SD_K + 3] = self._three(f"{name}.stiffness", stiffness, "N/m")
-        floats[L.SD_C:L.SD_C + 3] = self._three(f"{name}.damping", damping, "N s/m")
-        for k in range(3):
-            ints[L.SD_KCURVE + k] = self._curve_ref(f"{name}.stiffness_curves[{k}]", tuple(stiffness_curves)[k])
-            ints[L.SD_CCURVE + k] = self._damper_curve(f"{name}.damping_curves[{k}]", tuple(damping_curves)[k])
-        relax = ()
-        if free_offset is None:
-            relax = tuple((L.L0 + k, 3 + k) for k in range(3))
-        else:
-            floats[L.L0:L.L0 + 3] = _vector(f"{name}.free_offset", free_offset, 3, "m")
-        return self._add_row(name, SPRING_DAMPER, bi, bj, ints, floats, relax)
-
-    def add_two_stage_spring(self, name, body_i, point_i, body_j, point_j, *, k1, k2, switch_deflection,
-                             axis="z", damping=0.0, free_offset=None, frame="i", axes=None,
-                             ground="fixed") -> str:
-        """Two-stage spring group along one axis (e.g. the K6 bogie's coil groups); a spring_damper row.
-
-        The characteristic is :func:`.curves.two_stage_characteristic` (k1,
-        then k2 beyond the compression ``switch_deflection`` [m]); the other
-        two axes carry nothing. ``damping`` [N s/m] acts along the same axis.
-        """
-        a = _axis_index(f"{name}.axis", axis)
-        c = self.add_curve(*_curves.two_stage_characteristic(k1, k2, switch_deflection))
-        curves = [None, None, None]
-        curves[a] = c
-        damp = [0.0, 0.0, 0.0]
-        damp[a] = _p.non_negative(f"{name}.damping", damping, "N s/m")
-        return self.add_spring_damper(name, body_i, point_i, body_j, point_j, stiffness_curves=tuple(curves),
-                                      damping=damp, free_offset=free_offset, frame=frame, axes=axes,
-                                      ground=ground)
-
-    def add_bumpstop(self, name, body_i, point_i, body_j, point_j, *, clearance, stiffness=0.0, curve=None,
-                     damping=0.0, axis="z", free_offset=None, frame="i", axes=None, ground="fixed") -> str:
-        """Stop beyond a clearance along one element axis (see :mod:`.elements.bumpstop`).
-
-        Parameters
-        ----------
-        clearance : float or (float, float)
-            Free play [m] before the stop engages: one value for both sides,
-            or (negative side, positive side); ``math.inf`` for no stop.
-        stiffness : float
-            Linear stop stiffness [N/m], >= 0.
-        curve : curve id or None
-            Stop force [N] vs penetration beyond the clearance [m] (added).
-        damping : float
-            Damping while in contact [N s/m], >= 0 (clipped: never pulls).
-        axis : {"x", "y", "z"}
-            Element axis of the stop.
-        free_offset : 3 floats or None
-            Deflection origin [m]; None: the initial configuration.
-        Other parameters as :meth:`add_spring_damper`.
-        """
-        bi, bj, ints, floats = self._common(name, BUMPSTOP, body_i, point_i, body_j, point_j, frame, axes, ground)
-        a = _axis_index(f"{name}.axis", axis)
-        gaps = (clearance, clearance) if np.ndim(clearance) == 0 else tuple(clearance)
-        if len(gaps) != 2:
-            raise _p.ParameterError(f"{name}.clearance", clearance, "one value or (negative side, positive side)", "m")
-        ints[L.BS_AXIS] = a
-        ints[L.BS_KCURVE] = self._curve_ref(f"{name}.curve", curve)
-        floats[L.BS_GAP_NEG] = _clearance(f"{name}.clearance[0]", gaps[0])
-        floats[L.BS_GAP_POS] = _clearance(f"{name}.clearance[1]", gaps[1])
-        floats[L.BS_K] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
-        floats[L.BS_C] = _p.non_negative(f"{name}.damping", damping, "N s/m")
-        if floats[L.BS_K] == 0.0 and ints[L.BS_KCURVE] < 0:
-            raise _p.ParameterError(f"{name}.stiffness", stiffness, "> 0 or a curve (a stop needs a stiffness)", "N/m")
-        relax = ()
-        if free_offset is None:
-            relax = ((L.L0 + a, 1),)
-        else:
-            floats[L.L0:L.L0 + 3] = _vector(f"{name}.free_offset", free_offset, 3, "m")
-        return self._add_row(name, BUMPSTOP, bi, bj, ints, floats, relax)
-
-    def add_series_spring_damper(self, name, body_i, point_i, body_j, point_j, *, stiffness, damping=None,
-                                 stiffness_curve=None, damping_curve=None, along="line", stroke=(math.inf, math.inf),
-                                 stop_stiffness=0.0, stop_curve=None, free_length=None, frame="i", axes=None,
-                                 ground="fixed") -> str:
-        """Spring in series with a damper, optional end stops (see :mod:`.elements.series_spring_damper`).
-
-        Parameters
-        ----------
-        stiffness : float
-            Series stiffness [N/m], > 0 unless ``stiffness_curve`` is given.
-        damping : float or None
-            Linear damping [N s/m], > 0; or None with a ``damping_curve``.
-        stiffness_curve : curve id or None
-            Series spring force [N] vs spring extension [m] (added to the linear part).
-        damping_curve : curve id or None
-            Damper force [N] vs damper velocity [m/s], strictly increasing
-            through (0, 0) with linear extrapolation (it is inverted).
-        along : {"line", "x", "y", "z"}
-            Along the line between the points (large-motion exact) or one element axis.
-        stroke : (float, float)
-            Free stroke [m] in compression and extension before the end stops;
-            ``math.inf``: no stop.
-        stop_stiffness : float
-            End-stop stiffness [N/m]; ``stop_curve``: stop force vs penetration.
-        free_length : float or None
-            Length (line) or axis offset at which the element is relaxed [m];
-            None: the initial configuration.
-        """
-        bi, bj, ints, floats = self._common(name, SERIES_SPRING_DAMPER, body_i, point_i, body_j, point_j, frame,
-                                            axes, ground)
-        line = along == "line"
-        a = 0 if line else _axis_index(f"{name}.along", along)
-        ints[L.SS_LINE] = 1 if line else 0
-        ints[L.SS_AXIS] = a
-        ints[L.SS_KCURVE] = self._curve_ref(f"{name}.stiffness_curve", stiffness_curve)
-        floats[L.SS_K] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
-        if floats[L.SS_K] == 0.0 and ints[L.SS_KCURVE] < 0:
-            raise _p.ParameterError(f"{name}.stiffness", stiffness, "> 0 or a stiffness_curve", "N/m")
-        c = self._curve_ref(f"{name}.damping_curve", damping_curve)
-        if c >= 0:
-            xa, ya, mode = self._curves[c]
-            if mode != _curves.EXTRAPOLATION["linear"] or not _curves.is_non_decreasing_through_origin(xa, ya, mode):
-                raise _p.ParameterError(f"{name}.damping_curve", damping_curve, "strictly increasing through (0, 0) "
-                                        "with linear extrapolation (the series damper law is inverted)")
-            ix, iy = _curves.invert(xa, ya, f"{name}.damping_curve")
-            ints[L.SS_CINV] = self.add_curve(ix, iy)
-            floats[L.SS_C] = 0.0 if damping is None else _p.non_negative(f"{name}.damping", damping, "N s/m")
-        else:
-            ints[L.SS_CINV] = -1
-            floats[L.SS_C] = _p.positive(f"{name}.damping", damping, "N s/m")
-        strokes = tuple(stroke)
-        if len(strokes) != 2:
-            raise _p.ParameterError(f"{name}.stroke", stroke, "(compression, extension)", "m")
-        floats[L.SS_STROKE_NEG] = _clearance(f"{name}.stroke[0]", strokes[0])
-        floats[L.SS_STROKE_POS] = _clearance(f"{name}.stroke[1]", strokes[1])
-        floats[L.SS_KSTOP] = _p.non_negative(f"{name}.stop_stiffness", stop_stiffness, "N/m")
-        ints[L.SS_STOPCURVE] = self._curve_ref(f"{name}.stop_curve", stop_curve)
-        column = L.L0 if line else L.L0 + a
-        relax = ()
-        if free_length is None:
-            relax = ((column, 2),)
-        else:
-            floats[column] = _p.finite(f"{name}.free_length", free_length, "m")
-        return self._add_row(name, SERIES_SPRING_DAMPER, bi, bj, ints, floats, relax)
-
-    def add_yaw_damper(self, name, body_i, point_i, body_j, point_j, *, series_stiffness, damping=None,
-                       damping_curve=None, stroke, stop_stiffness, stop_curve=None, free_length=None,
-                       ground="fixed") -> str:
-        """Yaw damper: series stiffness + (nonlinear) damper along the line + end stops.
-
-        A :meth:`add_series_spring_damper` along the line between the points;
-        ``stroke`` = (compression, extension) [m] before the end stops of
-        stiffness ``stop_stiffness`` [N/m] (and/or ``stop_curve``).
-        """
-        return self.add_series_spring_damper(name, body_i, point_i, body_j, point_j, stiffness=series_stiffness,
-                                             damping=damping, damping_curve=damping_curve, along="line",
-                                             stroke=stroke, stop_stiffness=stop_stiffness, stop_curve=stop_curve,
-                                             free_length=free_length, ground=ground)
-
-    def add_anti_roll_bar(self, name, body_i, body_j, *, stiffness=0.0, curve=None, damping=0.0,
-                          axis=(1.0, 0.0, 0.0), twist0=None) -> str:
-        """Torsion spring on the relative twist about an axis fixed in body i (see :mod:`.elements.anti_roll_bar`).
-
-        Parameters
-        ----------
-        stiffness : float
-            Torsional stiffness [N m/rad], >= 0.
-        curve : curve id or None
-            Moment [N m] vs twist [rad] (added).
-        damping : float
-            Torsional damping [N m s/rad], >= 0.
-        axis : 3 floats
-            Bar axis in body-i axes (normalised here); default the body's x (roll) axis.
-        twist0 : float or None
-            Twist at which the bar is relaxed [rad]; None: the initial configuration.
-        """
-        a = _vector(f"{name}.axis", axis, 3)
-        norm = float(np.linalg.norm(a))
-        if norm == 0.0:
-            raise _p.ParameterError(f"{name}.axis", axis, "a nonzero vector")
-        a = a / norm
-        # element axes: column 0 = the bar axis, completed to a right-handed frame
-        helper = np.array([0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = np.cross(helper, a)
-        e1 /= np.linalg.norm(e1)
-        axes = np.column_stack([a, e1, np.cross(a, e1)])
-        bi, bj, ints, floats = self._common(name, ANTI_ROLL_BAR, body_i, (0, 0, 0), body_j, (0, 0, 0), "i", axes,
-                                            "fixed")
-        floats[L.AR_K] = _p.non_negative(f"{name}.stiffness", stiffness, "N m/rad")
-        floats[L.AR_C] = _p.non_negative(f"{name}.damping", damping, "N m s/rad")
-        ints[L.AR_KCURVE] = self._curve_ref(f"{name}.curve", curve)
-        relax = ()
-        if twist0 is None:
-            relax = ((L.L0, 1),)
-        else:
-            floats[L.L0] = _p.finite(f"{name}.twist0", twist0, "rad")
-        return self._add_row(name, ANTI_ROLL_BAR, bi, bj, ints, floats, relax)
-
-    def add_traction_rod(self, name, body_i, point_i, body_j, point_j, *, stiffness=0.0, damping=0.0,
-                         stiffness_curve=None, damping_curve=None, free_length=None, ground="fixed") -> str:
-        """Axial spring-damper on the line between two points (see :mod:`.elements.traction_rod`).
-
-        Parameters
-        ----------
-        stiffness : float
-            Axial stiffness [N/m], >= 0.
-        damping : float
-            Axial damping [N s/m], >= 0.
-        stiffness_curve, damping_curve : curve id or None
-            Force vs extension [N vs m] and force vs extension rate [N vs m/s] (added).
-        free_length : float or None
-            Unstretched length [m], >= 0; None: the initial distance.
-        """
-        bi, bj, ints, floats = self._common(name, TRACTION_ROD, body_i, point_i, body_j, point_j, "i", None, ground)
-        floats[L.TR_K] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
-        floats[L.TR_C] = _p.non_negative(f"{name}.damping", damping, "N s/m")
-        ints[L.TR_KCURVE] = self._curve_ref(f"{name}.stiffness_curve", stiffness_curve)
-        ints[L.TR_CCURVE] = self._damper_curve(f"{name}.damping_curve", damping_curve)
-        relax = ()
-        if free_length is None:
-            relax = ((L.L0, 1),)
-        else:
-            floats[L.L0] = _p.non_negative(f"{name}.free_length", free_length, "m")
-        return self._add_row(name, TRACTION_ROD, bi, bj, ints, floats, relax)
-
-    def add_friction(self, name, body_i, body_j, point_j, *, mu, slip_velocity, normal_force=0.0,
-                     normal_from=None, normal_gain=1.0, frame="i", axes=None) -> str:
-        """Regularized Coulomb friction at a point of body j sliding on body i (see :mod:`.elements.friction`).
-
-        Parameters
-        ----------
-        body_i : str
-            Body (or ground) carrying the sliding plane.
-        body_j, point_j : str, 3 floats
-            Body and contact point in its frame [m].
-        mu : float
-            Friction coefficient mu0 [-], >= 0.
-        slip_velocity : float
-            Critical velocity v_f of the regularization [m/s], > 0.
-        normal_force : float
-            Constant part N0 of the normal force [N].
-        normal_from : (element name, output name) or None
-            Output of another (non-friction) element added to the normal force
-            as ``normal_gain * output``; N is clipped at >= 0.
-        normal_gain : float
-            Factor on that output [-] (e.g. -1 for a spring's ``force_z_N``,
-            negative in compression).
-        frame, axes :
-            The plane normal is element axis z (column 2 of ``axes``) in the
-            reference frame ``"i"`` (body i), ``"j"`` or ``"global"``.
-        """
-        bi, bj, ints, floats = self._common(name, FRICTION, body_i, (0, 0, 0), body_j, point_j, frame, axes, "fixed")
-        floats[L.FR_MU] = _p.non_negative(f"{name}.mu", mu)
-        floats[L.FR_VF] = _p.positive(f"{name}.slip_velocity", slip_velocity, "m/s")
-        floats[L.FR_N0] = _p.finite(f"{name}.normal_force", normal_force, "N")
-        floats[L.FR_GAIN] = _p.finite(f"{name}.normal_gain", normal_gain)
-        ints[L.FR_SOURCE] = -1
-        source = None
-        if normal_from is not None:
-            if not (isinstance(normal_from, tuple) and len(normal_from) == 2):
-                raise _p.ParameterError(f"{name}.normal_from", normal_from, "(element name, output name)")
-            source = normal_from
-        return self._add_row(name, FRICTION, bi, bj, ints, floats, source=source)
-
-    def add_wheel_rail(self, name, wheelset_body, track_body_or_ground, contact_table, wheel_radius, material,
-                       friction_left, friction_right, creep_model="polach", *, normal_damping, min_speed,
-                       min_relative_curvature=1.0, polach_params=None, fastsim_params=None) -> str:
-        """Wheel-rail contact of one wheelset on its two rails (see :mod:`.elements.wheel_rail`).
-
-        Parameters
-        ----------
-        name : str
-            Unique element name; channels ``<name>_left_Y_N``, ``<name>_lateral_m``, ...
-        wheelset_body : str
-            The wheelset (its body y axis is the axle).
-        track_body_or_ground : str
-            ``"ground"``: rigid rails along the alignment (track frame at the
-            wheelset's projected s, cant included); a body: a track piece whose
-            frame carries the rails (placed at the centreline, track-frame axes).
-        contact_table : workbench.contact.geometry.ContactTable2D
-            Contact geometry over (shift, roll) for this wheel/rail pair; the
-            same table object may serve several wheelsets (all tables of one
-            System must share the grid shape).
-        wheel_radius : float
-            Nominal rolling radius r0 [m] the table was built for (axle centre height at z = 0).
-        material : workbench.contact.hertz.ContactMaterial
-            E*, G, nu of the contact.
-        friction_left, friction_right : float
-            Friction coefficients [-], >= 0 (event parameters ``mu_left``, ``mu_right``).
-        creep_model : str
-            One of ``workbench.contact.creep.MODELS`` (default ``"polach"``).
-        normal_damping : float
-            Hertz damping c_n [N s/m^1.5], >= 0 (event parameter ``normal_damping``).
-        min_speed : float
-            Floor of the rolling speed in the creepages [m/s], > 0.
-        min_relative_curvature : float
-            Lower bound of B [1/m] at (nearly) conformal points, > 0 (as ``contact.steady``).
-        polach_params, fastsim_params : PolachParameters, FastsimParameters, optional
-            Creep-model parameters (defaults: the creep module's).
-        """
-        from ..contact import creep as _creep
-        from ..contact.geometry import CP_GAP, CP_VALID, CP_Y, ContactTable2D
-        from ..contact.hertz import ContactMaterial
-
-        if not isinstance(contact_table, ContactTable2D):
-            raise _p.ParameterError(f"{name}.contact_table", type(contact_table).__name__,
-                                    "a ContactTable2D (workbench.contact.geometry.build_contact_table_2d)")
-        if not isinstance(material, ContactMaterial):
-            raise _p.ParameterError(f"{name}.material", type(material).__name__, "a ContactMaterial")
-        _p.choice(f"{name}.creep_model", creep_model, _creep.MODELS)
-        polach_params = _creep.PolachParameters() if polach_params is None else polach_params
-        fastsim_params = _creep.FastsimParameters() if fastsim_params is None else fastsim_params
-        track = self._body_ref(f"{name}.track_body_or_ground", track_body_or_ground)
-        bi, bj, ints, floats = self._common(name, WHEEL_RAIL, track, (0, 0, 0), wheelset_body, (0, 0, 0), "i", None,
-                                            "fixed")
-        if bj == GROUND:
-            raise _p.ParameterError(f"{name}.wheelset_body", wheelset_body, "a body (not the ground)")
-        shape = contact_table.contact.shape
-        if self._wr_tables and self._wr_tables[0].contact.shape != shape:
-            raise _p.ParameterError(f"{name}.contact_table", shape, "the grid shape of the System's first table "
-                                    f"{self._wr_tables[0].contact.shape}")
-        tab = next((k for k, t in enumerate(self._wr_tables) if t is contact_table), None)
-        if tab is None:
-            self._wr_tables.append(contact_table)
-            tab = len(self._wr_tables) - 1
-        ints[L.WR_MODEL] = _creep.MODEL_CODES[creep_model]
-        ints[L.WR_TABLE] = tab
-        ints[L.WR_NX] = fastsim_params.nx
-        ints[L.WR_NY] = fastsim_params.ny
-        ints[L.WR_RAIL_BODY] = 0 if bi == GROUND else 1
-        floats[L.WR_R0] = _p.positive(f"{name}.wheel_radius", wheel_radius, "m")
-        floats[L.WR_MU] = _p.non_negative(f"{name}.friction_left", friction_left)
-        floats[L.WR_MU + 1] = _p.non_negative(f"{name}.friction_right", friction_right)
-        floats[L.WR_ESTAR] = material.E_star
-        floats[L.WR_G] = material.G
-        floats[L.WR_NU] = material.nu
-        floats[L.WR_CN] = _p.non_negative(f"{name}.normal_damping", normal_damping, "N s/m^1.5")
-        floats[L.WR_BMIN] = _p.positive(f"{name}.min_relative_curvature", min_relative_curvature, "1/m")
-        floats[L.WR_VMIN] = _p.positive(f"{name}.min_speed", min_speed, "m/s")
-        floats[L.WR_KA] = polach_params.k_A
-        floats[L.WR_KS] = polach_params.k_S
-        sh, rl = contact_table.shift, contact_table.roll
-        floats[L.WR_Y0], floats[L.WR_DY] = float(sh[0]), float(sh[1] - sh[0])
-        floats[L.WR_PHI0], floats[L.WR_DPHI] = float(rl[0]), float(rl[1] - rl[0])
-        # nominal tread point: the left wheel's smallest-gap point of the centred, unrolled wheelset
-        c = contact_table.lookup(0.0, 0.0)["contact"][0]
-        valid = [k for k in range(c.shape[0]) if c[k, CP_VALID] > 0.0]
-        if not valid:
-            raise _p.ParameterError(f"{name}.contact_table", "no contact at shift 0, roll 0",
-                                    "a table with the centred wheelset on its rails")
-        floats[L.WR_BT] = abs(float(c[min(valid, key=lambda k: c[k, CP_GAP]), CP_Y]))
-        return self._add_row(name, WHEEL_RAIL, bi, bj, ints, floats)
-
-    def add_obstacle_contact(self, name, obstacles, candidates, *, bodies=None) -> tuple:
-        """Candidate contact shapes on bodies against track-mounted obstacles (see :mod:`.elements.obstacle`).
-
-        One element per candidate, named ``<name>_<candidate name>`` (``<name>_<k>`` for an unnamed
-        one), body i the ground; channels ``<element>_force_s_N`` ... (the type's ``OUTPUTS``).
-
-        Parameters
-        ----------
-        name : str
-            Prefix of the element names.
-        obstacles : workbench.contact.obstacles.ObstacleSet
-            Sleepers, fasteners, rails, walls, ballast (:func:`workbench.contact.obstacles.track_obstacles`).
-            One obstacle set per System: every call must pass the same object.
-        candidates : sequence of (body, ContactCandidate), or a CandidateSet
-            Each candidate with the body that carries it (a body name); for a
-            :class:`~workbench.contact.obstacles.CandidateSet` the bodies are
-            ``bodies`` (one name, or one per candidate) or, without it, each
-            candidate's ``body`` index taken as a builder body index. Points
-            and axes are in the body frame [m].
-        bodies : str or sequence of str, optional
-            Bodies of a CandidateSet's candidates.
-
-        Returns
-        -------
-        tuple of str
-            The element names, in candidate order.
-        """
-        from ..contact import obstacles as _ob
-
-        if not isinstance(name, str) or not name:
-            raise _p.ParameterError("name", name, "a non-empty string")
-        if not isinstance(obstacles, _ob.ObstacleSet):
-            raise _p.ParameterError(f"{name}.obstacles", type(obstacles).__name__,
-                                    "a workbench.contact.obstacles.ObstacleSet (track_obstacles)")
-        if self._obstacles is not None and obstacles is not self._obstacles:
-            raise _p.ParameterError(f"{name}.obstacles", obstacles.description or "another ObstacleSet",
-                                    "the ObstacleSet already used by this System (one obstacle set per System; "
-                                    "merge features with ObstacleSet.with_features)")
-        if isinstance(candidates, _ob.CandidateSet):
-            cands = candidates.candidates
-            if bodies is None:
-                refs = [c.body for c in cands]
-            elif isinstance(bodies, str):
-                refs = [bodies] * len(cands)
-            else:
-                refs = list(bodies)
-                if len(refs) != len(cands):
-                    raise _p.ParameterError(f"{name}.bodies", bodies, f"one body per candidate ({len(cands)})")
-            pairs = list(zip(refs, cands))
-        elif bodies is not None:
-            raise _p.ParameterError(f"{name}.bodies", bodies, "None unless candidates is a CandidateSet")
-        else:
-            try:
-                pairs = [tuple(p) for p in candidates]
-            except TypeError:
-                raise _p.ParameterError(f"{name}.candidates", type(candidates).__name__,
-                                        "a sequence of (body name, ContactCandidate) or a CandidateSet") from None
-        if not pairs:
-            raise _p.ParameterError(f"{name}.candidates", candidates, "at least one candidate")
-        rows = []
-        for k, pair in enumerate(pairs):
-            if len(pair) != 2 or not isinstance(pair[1], _ob.ContactCandidate):
-                raise _p.ParameterError(f"{name}.candidates[{k}]", pair, "a (body name, ContactCandidate) pair")
-            ref, cand = pair
-            el = f"{name}_{cand.name or k}"
-            bj = self._body_ref(f"{el}.body", ref)
-            if bj == GROUND:
-                raise _p.ParameterError(f"{el}.body", ref, "a body (not the ground)")
-            rows.append((el, bj, cand))
-        names = [r[0] for r in rows]
-        if len(set(names)) != len(names):
-            raise _p.ParameterError(f"{name}.candidates", names, "candidates with unique names")
-        # height broad phase: highest feature top (ballast surface included) plus the element's margin
-        feats, bal = obstacles.tables[0], obstacles.tables[6]
-        tops = list(feats[:, _ob.F_Z1]) + ([bal[_ob.B_ZS]] if bal[_ob.B_ON] != 0.0 else [])
-        from .elements import obstacle as _obstacle_element
-        z_clear = (max(tops) + _obstacle_element.CLEAR_MARGIN) if tops else -math.inf
-        out = []
-        for el, bj, cand in rows:
-            bi, bj, ints, floats = self._common(el, OBSTACLE, GROUND, (0.0, 0.0, 0.0), bj, cand.point, "i", None,
-                                                "fixed")
-            floats[L.OB_ZCLEAR] = float(z_clear)
-            self._ob_candidates[el] = cand
-            out.append(self._add_row(el, OBSTACLE, bi, bj, ints, floats))
-        self._obstacles = obstacles
-        return tuple(out)
+    # ----------------------------------------------------------------------------------------- element types
+    # each adder is the element module's public add() (documented there)
+    add_spring_damper = spring_damper.add
+    add_two_stage_spring = spring_damper.add_two_stage
+    add_bumpstop = bumpstop.add
+    add_series_spring_damper = series_spring_damper.add
+    add_yaw_damper = series_spring_damper.add_yaw_damper
+    add_anti_roll_bar = anti_roll_bar.add
+    add_traction_rod = traction_rod.add
+    add_friction = friction.add
+    add_wheel_rail = wheel_rail.add
+    add_obstacle_contact = obstacle.add
+    # inter-vehicle elements (car 1 = body_1 ahead, car 2 = body_2 behind)
+    add_screw_coupler = screw_coupler.add
+    add_buffer_pair = buffer_pair.add
+    add_overturning_coupler = overturning_coupler.add
+    add_centre_coupler = centre_coupler.add
+    add_drawbar = drawbar.add
 
     # ---------------------------------------------------------------------------------------------- events
     def add_event(self, name, *, element=None, action="deactivate", parameter=None, value=None, time=None,
@@ -921,7 +477,7 @@ class SystemBuilder:
         if action == "record":
             column, new = -1, 0.0
         elif action == "set":
-            params = el.etype.parameters
+            params = el.etype.event_parameters
             _p.choice(f"{name}.parameter", parameter, tuple(params))
             column, new = params[parameter], _p.finite(f"{name}.value", value)
         else:
@@ -946,7 +502,7 @@ class SystemBuilder:
         elif time is not None:
             kind, trig, bname = L.EVENT_TIME, _p.non_negative(f"{name}.time", time, "s"), None
         else:
-            bname = self._body_ref(f"{name}.body", body)
+            bname = self.body_ref(f"{name}.body", body)
             if bname == GROUND:
                 raise _p.ParameterError(f"{name}.body", body, "a body (not the ground)")
             kind = L.EVENT_X if x is not None else L.EVENT_S
@@ -983,17 +539,20 @@ class SystemBuilder:
                                          ints[L.STATE], (el.body_i, el.body_j))
             out_names += [f"{el.name}_{o}" for o in el.etype.outputs]
             rows.append((ints, list(el.floats), el))
-        # friction normal-force sources -> flat eout indices
-        for ints, _floats, el in rows_by_type[FRICTION.key]:
-            if el.source is None:
-                continue
-            src, output = el.source
-            info = infos.get(src)
-            if info is None or info.type == FRICTION.name or output not in info.outputs:
-                allowed = ", ".join(f"{n}.{o}" for n, i in infos.items() if i.type != FRICTION.name for o in i.outputs)
-                raise _p.ParameterError(f"{el.name}.normal_from", el.source,
-                                        f"(element, output) of a non-friction element: {allowed}")
-            ints[L.FR_SOURCE] = info.out + info.outputs.index(output)
+        # references to other elements' outputs -> flat eout indices (the source is evaluated before the user)
+        order = {t.name: k for k, t in enumerate(ELEMENT_TYPES)}
+        for t in ELEMENT_TYPES:
+            for ints, _floats, el in rows_by_type[t.key]:
+                if el.output_ref is None:
+                    continue
+                column, what, (src, output) = el.output_ref
+                info = infos.get(src)
+                if info is None or order[info.type] >= order[t.name] or output not in info.outputs:
+                    allowed = ", ".join(f"{n}.{o}" for n, i in infos.items() if order[i.type] < order[t.name]
+                                        for o in i.outputs)
+                    raise _p.ParameterError(f"{el.name}.{what}", (src, output),
+                                            f"(element, output) of an element evaluated before a {t.name}: {allowed}")
+                ints[t.ints[column]] = info.out + info.outputs.index(output)
 
         # flat float buffer, one block per type
         blocks, chunks, offset = {}, [], 0
@@ -1039,24 +598,26 @@ class SystemBuilder:
             ev_i[k] = (ev.kind, who, ev.direction, target, 0)
             ev_f[k] = (ev.trigger, ev.value, np.nan, np.nan)
 
-        # bodies projected onto the track at every evaluation: those with track-following ground points or s-events
+        # bodies projected onto the track at every evaluation: those with track-following ground points, s-events
+        # and the bodies j of the types that need it (wheel-rail contact, obstacle candidates)
         on_track = {el.body_j for el in self._elements if el.ints[L.GROUND] == L.GROUND_TRACK}
         on_track |= {ev.body for ev in self._events if ev.kind == L.EVENT_S}
-        on_track |= {el.body_j for el in self._elements if el.etype is WHEEL_RAIL}
-        on_track |= {el.body_j for el in self._elements if el.etype is OBSTACLE}  # search start of the candidates
+        on_track |= {el.body_j for el in self._elements if el.etype.projects_body_j}
         body = np.zeros((nb, L.N_BODY))
         for k, b in enumerate(self._bodies):
             body[k, L.B_MASS] = b.mass
             body[k, L.B_INERTIA:L.B_INERTIA + 6] = b.inertia
             body[k, L.B_TRACK] = 1.0 if b.name in on_track else 0.0
+        typed = {}
+        for t in ELEMENT_TYPES:
+            if t.make_system_arrays is not None:
+                typed.update(t.make_system_arrays(self._stores[t.key], rows_by_type[t.key], slot))
         n_err = L.BODY_STATES * nb + n_state_int
-        arrays = L.SystemArrays(
+        arrays = SystemArrays(
             n_bodies=nb, n_state=n_err + 2, n_err=n_err, i_diss=n_err, i_work=n_err + 1, body=body,
             gravity=self.gravity.copy(),
             curve_nodes=np.ascontiguousarray(nodes), curve_index=index, curve_g0=g0.reshape(len(self._curves)),
-            track=self.alignment.tables, fbuf=fbuf, ev_i=ev_i, ev_f=ev_f, **_contact_tables(self._wr_tables),
-            **_obstacle_tables(self._obstacles, rows_by_type[OBSTACLE.key], slot, self._ob_candidates),
-            **tables)
+            track=self.alignment.tables, fbuf=fbuf, ev_i=ev_i, ev_f=ev_f, **typed, **tables)
         y0 = np.zeros(arrays.n_state)
         for b, body in enumerate(self._bodies):
             o = L.BODY_STATES * b
@@ -1084,33 +645,6 @@ class SystemBuilder:
         return system
 
 
-def _contact_tables(tables) -> dict:
-    """Stacked contact and wheel tables of the wheel-rail elements (a 2 x 2 dummy when there are none)."""
-    if not tables:
-        return {"wr_contact": np.zeros((1, 2, 2, 2, 3, L.WR_NF)), "wr_wheel": np.zeros((1, 2, 2, 2, L.WR_NW))}
-    return {"wr_contact": np.ascontiguousarray(np.stack([t.contact for t in tables])),
-            "wr_wheel": np.ascontiguousarray(np.stack([t.wheel for t in tables]))}
-
-
-_EMPTY_OBSTACLES = None  # ObstacleSet(()) for Systems without obstacle contact (built once)
-
-
-def _obstacle_tables(obstacles, rows, slot, candidates) -> dict:
-    """Obstacle tables and the candidate table (C_BODY = body slot) in row order; an empty set if none."""
-    global _EMPTY_OBSTACLES
-    from ..contact import obstacles as _ob
-
-    if obstacles is None:
-        if _EMPTY_OBSTACLES is None:
-            _EMPTY_OBSTACLES = _ob.ObstacleSet(())
-        obstacles = _EMPTY_OBSTACLES
-    cand = np.zeros((len(rows), _ob.N_CCOL))
-    for k, (_ints, _floats, el) in enumerate(rows):
-        cand[k] = candidates[el.name].row()
-        cand[k, _ob.C_BODY] = slot[el.body_j]
-    return {"ob_tables": obstacles.tables, "ob_cand": np.ascontiguousarray(cand)}
-
-
 def _g_at_zero(x, y, mode) -> float:
     """G(0) = int_{x_0}^{0} y of a curve, extrapolation included (Python twin of curves.curve_energy)."""
     g = _curves.curve_integral_nodes(x, y)
@@ -1129,8 +663,6 @@ def _relax(system: System, rows_by_type: dict) -> None:
                if el.relax]
     if not pending:
         return
-    from .run import evaluate  # the evaluation needs the compiled right-hand side
-
     ev = evaluate(system)
     for t, row, el in pending:
         info = system.elements[el.name]

@@ -87,8 +87,8 @@ from ._jit import hot
 from .layout import (A_ELASTIC, B_INERTIA, B_MASS, BODY_STATES, EV_BODY, EV_DIRECTION, EV_FIRED, EV_KIND, EV_LAST,
                      EV_TARGET, EV_TIME, EV_TRIGGER, EV_VALUE, EVENT_OUTPUT, EVENT_TIME, EVENT_X, K_TS, Q_OFF, R_OFF,
                      TRACK_WINDOW, V_OFF, W_OFF)
+from .generated.dispatch import accepted_step
 from .rhs import rhs
-from .elements.obstacle import update_slots as _update_obstacle_slots
 
 _euler = _kernel("quaternion_euler_angles").function
 
@@ -388,7 +388,7 @@ def _start(S, W, y, f, out_t, chan, stats, info):
     """First evaluation, events due at t = 0, first sample; returns the next output row."""
     rhs(0.0, y, f, S, W)
     stats[ST_RHS] += 1
-    _update_obstacle_slots(S, W)  # obstacle impact velocities: written at accepted states only
+    accepted_step(S, W)  # element hooks (obstacle impact velocities): written at accepted states only
     if fire_events(S, W, 0.0, y, -1) > 0:
         _after_events(S, W, 0.0, y, f, info)
         stats[ST_RHS] += 1
@@ -424,7 +424,7 @@ def _diverged(S, y, energy_factor, info):
 @hot
 def _finish_step(S, W, t, y, f, out_t, chan, row, pending, stats, info):
     """Sample (before events), fire events, re-evaluate; returns the next output row."""
-    _update_obstacle_slots(S, W)  # the last evaluation was at the accepted state y (kin holds it)
+    accepted_step(S, W)  # element hooks; the last evaluation was at the accepted state y (kin holds it)
     if row < out_t.size and t == out_t[row]:
         sample(S, W, y, t, info[IN_EVENT_ENERGY], row, chan)
         row += 1

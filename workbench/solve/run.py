@@ -8,9 +8,9 @@ names (``time_s``, ``<body>_x_m``, ``<body>_yaw_rad``, ``<element>_force_N``,
 global axes; yaw, pitch, roll of R = Rz Ry Rx (z-y'-x''; output only);
 angular velocity in body axes.
 
-``evaluate(system, state)`` is one right-hand-side evaluation from Python
-(body forces and moments, element outputs, energies), for static checks and
-tests.
+``evaluate(system, state)`` (:mod:`.evaluation`) is one right-hand-side
+evaluation from Python (body forces and moments, element outputs, energies),
+for static checks and tests.
 """
 
 from __future__ import annotations
@@ -24,10 +24,11 @@ import pandas as pd
 
 from .. import params as _p
 from .builder import System
+from .evaluation import prepare
 from .integrate import (IN_E_REF, IN_EVENT_ENERGY, IN_H, IN_TIME, N_SCRATCH, ST_REJECTED, ST_RHS, ST_ROWS,
                         ST_STATUS, ST_STEPS, STATUS_OK, STATUS_TEXT, gravity_energy, integrate_dopri5, integrate_rk4,
                         kinetic_energy)
-from .layout import A_ELASTIC, B_MASS, B_TRACK, BODY_STATES, EV_TIME, K_F, K_M, K_TS, V_OFF, make_work
+from .layout import A_ELASTIC, B_MASS, BODY_STATES, EV_TIME, V_OFF
 from .rhs import rhs
 
 METHODS = ("dopri5", "rk4")
@@ -88,47 +89,6 @@ class RunResult:
     n_steps: int
     n_rhs: int
     final_state: np.ndarray
-
-
-@dataclass(frozen=True)
-class Evaluation:
-    """One right-hand-side evaluation (see :func:`evaluate`)."""
-
-    derivative: np.ndarray       # dy/dt
-    body_forces_N: np.ndarray    # (n_bodies + 1, 3) global, gravity included; last row: ground reaction
-    body_moments_N_m: np.ndarray  # (n_bodies + 1, 3) global, about each CoM (ground: about the origin)
-    element_outputs: np.ndarray  # flat, names in System.output_names
-    outputs: dict                # the same by name
-    elastic_energy_J: float
-    kinetic_energy_J: float
-    gravity_energy_J: float
-
-
-def _prepare(system: System, state):
-    arrays = system.mutable_copy()
-    y = np.array(system.initial_state if state is None else state, dtype=float)
-    if y.shape != (arrays.n_state,):
-        raise _p.ParameterError("state", y.shape, f"a state vector of length {arrays.n_state}")
-    W = make_work(arrays.n_bodies, len(system.output_names), arrays.ob_cand.shape[0])
-    tracked = np.flatnonzero(arrays.body[:, B_TRACK])
-    if tracked.size:
-        pos = y[:BODY_STATES * arrays.n_bodies].reshape(-1, BODY_STATES)[tracked]
-        s, _d = system.alignment.project(pos[:, 0], pos[:, 1])
-        W.kin[tracked, K_TS] = s
-    return arrays, W, y
-
-
-def evaluate(system: System, state=None, t: float = 0.0) -> Evaluation:
-    """Evaluate the right-hand side once at (t [s], state); the state defaults to the initial state."""
-    arrays, W, y = _prepare(system, state)
-    dy = np.zeros_like(y)
-    rhs(float(t), y, dy, arrays, W)
-    out = W.eout[:len(system.output_names)].copy()
-    return Evaluation(derivative=dy, body_forces_N=W.kin[:, K_F:K_F + 3].copy(),
-                      body_moments_N_m=W.kin[:, K_M:K_M + 3].copy(), element_outputs=out,
-                      outputs=dict(zip(system.output_names, out)), elastic_energy_J=float(W.acc[A_ELASTIC]),
-                      kinetic_energy_J=float(kinetic_energy(arrays, y)),
-                      gravity_energy_J=float(gravity_energy(arrays, y)))
 
 
 def output_times(t_end: float, rate_hz: float) -> np.ndarray:
@@ -224,7 +184,7 @@ def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | Non
             raise _p.ParameterError("h_min", h_min, f"< h_max = {h_max:g}", "s")
         h0 = -1.0 if dt is None else _p.positive("dt", dt, "s")
 
-    arrays, W, y = _prepare(system, initial_state)
+    arrays, W, y = prepare(system, initial_state)
     out_t = output_times(t_end, rate)
     chan = np.full((out_t.size, len(system.channel_names)), np.nan)
     stats = np.zeros(5, dtype=np.int64)

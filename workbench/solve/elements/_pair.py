@@ -31,18 +31,25 @@ from __future__ import annotations
 import numpy as np
 
 from ... import params as _p
+from ...coupling.characteristic import Characteristic, RestraintCurve
 from ...kernels import get as _kernel
+from ...ltd.curves import DraftGearCurve
 from .._jit import hot
 from ..curves import curve_energy, curve_value
 from ..kinematics import add_force, add_moment
-from ..layout import G_RI, G_RJ, G_VI, G_VJ, K_OMG
+from ..layout import BODY_I, BODY_J, G_RI, G_RJ, G_VI, G_VJ, K_OMG
 
 #: distance beyond the last table point of the extra curve node that carries the end-stop slope [m]
 #: (any positive value gives the same law: the curve is linear beyond its last node)
 STOP_NODE_SPAN = 1.0
-#: regularisation of |P2 - P1| in the line kernels [m], far below any hook or pivot distance
-#: (the same value as workbench.coupling.evaluate.EPS_LENGTH, so the engine and the reference agree)
-EPS_LENGTH = 1e-9
+N_PAIR_SCRATCH = 6   # columns of Work.pair (the longest kernel array output: 6 deflections)
+N_PAIR_ROWS = 6      # rows of Work.pair (most array outputs of one kernel pair: q, qdot, F1, M1, M2)
+#: the run scratch every inter-vehicle type shares (evaluate argument "W.pair")
+WORK_ARRAYS = (("pair", "np.ndarray", "(N_PAIR_ROWS, N_PAIR_SCRATCH) array outputs of the inter-vehicle kernels (F1, M1, M2, q...)"),)
+
+
+def work_arrays(S) -> dict:
+    return {"pair": np.zeros((N_PAIR_ROWS, N_PAIR_SCRATCH))}
 
 _gap_deflection = _kernel("coupler_gap_deflection").function
 _pair_force = _kernel("coupler_pair_force").function
@@ -54,6 +61,25 @@ def car_end_frame(R, b, flip):
     s = -1.0 if flip != 0 else 1.0
     return (R[b, 0, 0] * s, R[b, 0, 1] * s, R[b, 0, 2], R[b, 1, 0] * s, R[b, 1, 1] * s, R[b, 1, 2],
             R[b, 2, 0] * s, R[b, 2, 1] * s, R[b, 2, 2])
+
+
+@hot
+def pair_kinematics(it, e, kin, R, geo, flip):
+    """The 36 leading inputs of the inter-vehicle kernels for element e (after :func:`..kinematics.attach`).
+
+    P1, P2 and their velocities v1, v2 (global, from ``geo``), the global angular velocities w1, w2 of
+    body i and body j, and their car-end frames (row-major; ``flip`` is the first of the element's two
+    int columns of reversal flags).
+    """
+    bi = it[e, BODY_I]
+    bj = it[e, BODY_J]
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, flip])
+    b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, flip + 1])
+    return (geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2], geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2],
+            geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2], geo[G_VJ, 0], geo[G_VJ, 1], geo[G_VJ, 2],
+            kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2], kin[bj, K_OMG], kin[bj, K_OMG + 1],
+            kin[bj, K_OMG + 2], a00, a01, a02, a10, a11, a12, a20, a21, a22, b00, b01, b02, b10, b11, b12, b20,
+            b21, b22)
 
 
 @hot
@@ -71,8 +97,6 @@ def apply_wrench(kin, bi, bj, geo, f, m1, m2):
 
 def characteristic_curve(builder, characteristic, what: str) -> int:
     """Engine curve id of a coupling Characteristic (same law below 0, on the table and on the end stop)."""
-    from ...coupling.characteristic import Characteristic
-
     if not isinstance(characteristic, Characteristic):
         raise _p.ParameterError(what, type(characteristic).__name__, "a workbench.coupling.Characteristic")
     xs, fs, k_stop = characteristic.arrays()
@@ -96,8 +120,6 @@ def draft_gear_curves(builder, gear, what: str) -> tuple:
     tables' points, where it is exactly piecewise linear (its integral is the
     gear's elastic energy, see :func:`draft_gear_law`).
     """
-    from ...ltd.curves import DraftGearCurve
-
     if not isinstance(gear, DraftGearCurve):
         raise _p.ParameterError(what, type(gear).__name__, "a workbench.ltd.curves.DraftGearCurve")
     xs = np.union1d(gear.stroke_load, gear.stroke_unload)
@@ -110,8 +132,6 @@ def draft_gear_curves(builder, gear, what: str) -> tuple:
 
 def restraint_curve(builder, restraint, what: str) -> int:
     """Engine curve id of a coupling RestraintCurve: odd, zero within the free play, end-stop slope beyond."""
-    from ...coupling.characteristic import RestraintCurve
-
     if not isinstance(restraint, RestraintCurve):
         raise _p.ParameterError(what, type(restraint).__name__, "a workbench.coupling.RestraintCurve")
     xs, fs, k_stop, free = restraint.arrays()

@@ -33,16 +33,24 @@ Outputs: ``moment_N_m`` (M), ``twist_rad`` (phi - phi0).
 
 from __future__ import annotations
 
+import numpy as np
+
+from ... import params as _p
 from ...kernels import get as _kernel
+from .. import checks
 from .._jit import hot
 from ..curves import curve_energy
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import add_moment
-from ..layout import (ACTIVE, AR_C, AR_K, AR_KCURVE, AXES, BODY_I, BODY_J, BODY_STATES, EPS_TWIST, G_A, K_OMG,
-                      L0, OUT, Q_OFF)
+from ..layout import ACTIVE, AXES, BODY_I, BODY_J, BODY_STATES, EPS_TWIST, G_A, K_OMG, L0, OUT, Q_OFF
 
+INTS = int_columns(k_curve=1)        # moment vs twist, -1 none
+FLOATS = float_columns(k=1, c=1)     # torsional stiffness [N m/rad], damping [N m s/rad]
+AR_KCURVE = INTS["k_curve"]
+AR_K, AR_C = FLOATS["k"], FLOATS["c"]
 OUTPUTS = ("moment_N_m", "twist_rad")
-N_STATES = 0
-PARAMETERS = {"k": AR_K, "c": AR_C, "twist0": L0}
+TYPE = ElementType("anti_roll_bar", "ar", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={"k": AR_K, "c": AR_C, "twist0": L0})
 
 _relative_twist = _kernel("relative_twist").function
 
@@ -97,3 +105,42 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         add_moment(kin, bj, -m * gx, -m * gy, -m * gz)
         add_moment(kin, bi, m * gx, m * gy, m * gz)
     return energy, diss, 0.0
+
+
+def add(builder, name, body_i, body_j, *, stiffness=0.0, curve=None, damping=0.0, axis=(1.0, 0.0, 0.0),
+        twist0=None) -> str:
+    """Add a torsion spring on the relative twist about an axis fixed in body i.
+
+    Parameters
+    ----------
+    stiffness : float
+        Torsional stiffness [N m/rad], >= 0.
+    curve : curve id or None
+        Moment [N m] vs twist [rad] (added).
+    damping : float
+        Torsional damping [N m s/rad], >= 0.
+    axis : 3 floats
+        Bar axis in body-i axes (normalised here); default the body's x (roll) axis.
+    twist0 : float or None
+        Twist at which the bar is relaxed [rad]; None: the initial configuration.
+    """
+    a = checks.vector(f"{name}.axis", axis, 3)
+    norm = float(np.linalg.norm(a))
+    if norm == 0.0:
+        raise _p.ParameterError(f"{name}.axis", axis, "a nonzero vector")
+    a = a / norm
+    # element axes: column 0 = the bar axis, completed to a right-handed frame
+    helper = np.array([0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(helper, a)
+    e1 /= np.linalg.norm(e1)
+    axes = np.column_stack([a, e1, np.cross(a, e1)])
+    row = builder.new_row(TYPE, name, body_i, (0, 0, 0), body_j, (0, 0, 0), axes=axes)
+    row["k"] = _p.non_negative(f"{name}.stiffness", stiffness, "N m/rad")
+    row["c"] = _p.non_negative(f"{name}.damping", damping, "N m s/rad")
+    row["k_curve"] = builder.curve_ref(f"{name}.curve", curve)
+    relax = ()
+    if twist0 is None:
+        relax = ((L0, 1),)
+    else:
+        row["L0"] = (_p.finite(f"{name}.twist0", twist0, "rad"), 0.0, 0.0)
+    return builder.append_row(row, relax=relax)

@@ -45,23 +45,38 @@ car 2, the state), ``contact`` (1 in contact, else 0).
 from __future__ import annotations
 
 from ... import params as _p
+from ...coupling.records import BufferPair
 from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import attach
-from ..layout import (ACTIVE, BODY_I, BODY_J, BP_ARR, BP_BH, BP_C, BP_CURVE, BP_FLIP, BP_HH, BP_L, BP_MU, BP_RH,
-                      BP_VEPS, G_RI, G_RJ, G_VI, G_VJ, K_OMG, OUT, STATE)
-from ._pair import apply_wrench, car_end_frame
-
-OUTPUTS = ("force_N", "friction_force_N", "overlap_m", "x1_m", "x2_m", "contact")
-N_STATES = 1
-PARAMETERS = {"damping_1": BP_C, "damping_2": BP_C + 1, "friction": BP_MU}
-ARRANGEMENT_CODES = {"flat_convex": 0, "convex_flat": 1}
+from ..layout import ACTIVE, BODY_I, BODY_J, OUT, STATE
+from . import _pair
+from ._pair import apply_wrench, pair_kinematics
 
 _overlap_fc = _kernel("buffer_pair_flat_convex_overlap").function
 _force_fc = _kernel("buffer_pair_flat_convex_force").function
 _overlap_cf = _kernel("buffer_pair_convex_flat_overlap").function
 _force_cf = _kernel("buffer_pair_convex_flat_force").function
+
+# arrangement 0 flat head on car 1 (flat_convex), 1 convex_flat; reversal flags of car 1, car 2; curve ids of
+# f1(x1), f2(x2) [N vs m]
+INTS = int_columns(arrangement=1, flip=2, curve=2)
+# buffer dampings c1, c2 [N s/m], then the force kernel's parameters by their symbol names: free lengths
+# L1, L2 [m], convex head radius R_h [m], flat head half width b_h and half height h_h [m], head friction mu [-],
+# friction regularisation velocity v_eps [m/s]
+FLOATS = float_columns(c=2, **{name: 1 for name in _kernel("buffer_pair_flat_convex_force").params})
+BP_ARR, BP_FLIP, BP_CURVE = INTS["arrangement"], INTS["flip"], INTS["curve"]
+BP_C, BP_L, BP_RH, BP_BH, BP_HH, BP_MU, BP_VEPS = (FLOATS[n] for n in ("c", "L1", "R_h", "b_h", "h_h", "mu",
+                                                                       "v_eps"))
+OUTPUTS = ("force_N", "friction_force_N", "overlap_m", "x1_m", "x2_m", "contact")
+ARRANGEMENT_CODES = {"flat_convex": 0, "convex_flat": 1}
+TYPE = ElementType("buffer_pair", "bp", __name__, INTS, FLOATS, OUTPUTS, n_states=1,
+                   parameters={"damping_1": BP_C, "damping_2": BP_C + 1, "friction": BP_MU},
+                   evaluate_args=("W.pair",), work_arrays=_pair.WORK_ARRAYS, make_work_arrays=_pair.work_arrays)
+assert FLOATS["L2"] == BP_L + 1 and _kernel("buffer_pair_convex_flat_force").params == \
+    _kernel("buffer_pair_flat_convex_force").params   # the loop reads L2 next to L1; one column set for both
 
 
 @hot
@@ -93,14 +108,9 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, BP_FLIP])
-        b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, BP_FLIP + 1])
-        p1x, p1y, p1z = geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2]
-        p2x, p2y, p2z = geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2]
-        v1x, v1y, v1z = geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2]
-        v2x, v2y, v2z = geo[G_VJ, 0], geo[G_VJ, 1], geo[G_VJ, 2]
-        w1x, w1y, w1z = kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2]
-        w2x, w2y, w2z = kin[bj, K_OMG], kin[bj, K_OMG + 1], kin[bj, K_OMG + 2]
+        (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+         a00, a01, a02, a10, a11, a12, a20, a21, a22,
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, BP_FLIP)
         l1 = ft[e, BP_L]
         l2 = ft[e, BP_L + 1]
         rh = ft[e, BP_RH]
@@ -149,8 +159,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
     return energy, diss, 0.0
 
 
-def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, pair, reversed_1: bool = False,
-                   reversed_2: bool = False, x2_initial: float = 0.0) -> str:
+def add(builder, name: str, body_1, point_1, body_2, point_2, *, pair, reversed_1: bool = False,
+        reversed_2: bool = False, x2_initial: float = 0.0) -> str:
     """Add a buffer pair between the buffer mountings ``point_1`` (car 1, ahead) and ``point_2`` (car 2, behind).
 
     Parameters
@@ -164,34 +174,21 @@ def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, pair
         Buffer mounting points on the headstocks, body frames [m]
         (:meth:`workbench.coupling.ScrewCouplingSet.points`).
     pair : workbench.coupling.BufferPair
-        The two buffers, the heads and the arrangement.
+        The two buffers, the heads and the arrangement; it carries the force kernel's parameters by name.
     reversed_1, reversed_2 : bool
         The body's x axis points backwards along the train (car-end frame R diag(-1, -1, 1)).
     x2_initial : float
         Initial deformation of buffer 2, the internal state [m] (the static value for a preloaded start).
     """
-    from .. import layout as L
-    from ...coupling.records import BufferPair
-    from . import BUFFER_PAIR
-    from ._pair import characteristic_curve, flip_code
-
     if not isinstance(pair, BufferPair):
         raise _p.ParameterError(f"{name}.pair", type(pair).__name__, "a workbench.coupling.BufferPair")
-    bi, bj, ints, floats = builder._common(name, BUFFER_PAIR, body_1, point_1, body_2, point_2, "i", None, "fixed")
-    ints[L.BP_ARR] = ARRANGEMENT_CODES[pair.arrangement]
-    ints[L.BP_FLIP] = flip_code(f"{name}.reversed_1", reversed_1)
-    ints[L.BP_FLIP + 1] = flip_code(f"{name}.reversed_2", reversed_2)
-    ints[L.BP_CURVE] = characteristic_curve(builder, pair.ahead.characteristic, f"{name}.ahead.characteristic")
-    ints[L.BP_CURVE + 1] = characteristic_curve(builder, pair.behind.characteristic, f"{name}.behind.characteristic")
-    floats[L.BP_C] = pair.ahead.damping
-    floats[L.BP_C + 1] = pair.behind.damping
-    l1, l2, rh, bh, hh, mu, veps = pair.params()
-    floats[L.BP_L] = l1
-    floats[L.BP_L + 1] = l2
-    floats[L.BP_RH] = rh
-    floats[L.BP_BH] = bh
-    floats[L.BP_HH] = hh
-    floats[L.BP_MU] = mu
-    floats[L.BP_VEPS] = veps
+    row = builder.new_row(TYPE, name, body_1, point_1, body_2, point_2)
+    row["arrangement"] = ARRANGEMENT_CODES[pair.arrangement]
+    row["flip"] = (_pair.flip_code(f"{name}.reversed_1", reversed_1),
+                   _pair.flip_code(f"{name}.reversed_2", reversed_2))
+    row["curve"] = (_pair.characteristic_curve(builder, pair.ahead.characteristic, f"{name}.ahead.characteristic"),
+                    _pair.characteristic_curve(builder, pair.behind.characteristic, f"{name}.behind.characteristic"))
+    row["c"] = (pair.ahead.damping, pair.behind.damping)
+    row.fill(_kernel(pair.kernel_names[1]).params, pair)
     x2 = _p.finite(f"{name}.x2_initial", x2_initial, "m")
-    return builder._add_row(name, BUFFER_PAIR, bi, bj, ints, floats, state0=(x2,))
+    return builder.append_row(row, state0=(x2,))

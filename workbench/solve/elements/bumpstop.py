@@ -22,14 +22,23 @@ Outputs: ``force_N`` (F), ``deflection_m`` (u).
 
 from __future__ import annotations
 
+import numpy as np
+
+from ... import params as _p
+from .. import checks
 from .._jit import hot
 from ..curves import curve_energy
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import apply_frame_force, attach, deflection
-from ..layout import ACTIVE, BS_AXIS, BS_C, BS_GAP_NEG, BS_GAP_POS, BS_K, BS_KCURVE, G_D, G_DD, G_E, OUT
+from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT
 
+INTS = int_columns(axis=1, k_curve=1)          # element axis of the stop; force vs penetration curve, -1 none
+FLOATS = float_columns(gap_neg=1, gap_pos=1, k=1, c=1)   # clearances [m] (inf: none), stiffness [N/m], damping
+BS_AXIS, BS_KCURVE = INTS["axis"], INTS["k_curve"]
+BS_GAP_NEG, BS_GAP_POS, BS_K, BS_C = FLOATS["gap_neg"], FLOATS["gap_pos"], FLOATS["k"], FLOATS["c"]
 OUTPUTS = ("force_N", "deflection_m")
-N_STATES = 0
-PARAMETERS = {"gap_neg": BS_GAP_NEG, "gap_pos": BS_GAP_POS, "k": BS_K, "c": BS_C}
+TYPE = ElementType("bumpstop", "bs", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={"gap_neg": BS_GAP_NEG, "gap_pos": BS_GAP_POS, "k": BS_K, "c": BS_C})
 
 
 @hot
@@ -82,3 +91,45 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         if f != 0.0:
             work += apply_frame_force(it, e, kin, geo, geo[G_E, a] * f, geo[G_E + 1, a] * f, geo[G_E + 2, a] * f)
     return energy, diss, work
+
+
+def add(builder, name, body_i, point_i, body_j, point_j, *, clearance, stiffness=0.0, curve=None, damping=0.0,
+        axis="z", free_offset=None, frame="i", axes=None, ground="fixed") -> str:
+    """Add a stop beyond a clearance along one element axis.
+
+    Parameters
+    ----------
+    clearance : float or (float, float)
+        Free play [m] before the stop engages: one value for both sides,
+        or (negative side, positive side); ``math.inf`` for no stop.
+    stiffness : float
+        Linear stop stiffness [N/m], >= 0.
+    curve : curve id or None
+        Stop force [N] vs penetration beyond the clearance [m] (added).
+    damping : float
+        Damping while in contact [N s/m], >= 0 (clipped: never pulls).
+    axis : {"x", "y", "z"}
+        Element axis of the stop.
+    free_offset : 3 floats or None
+        Deflection origin [m]; None: the initial configuration.
+    Other parameters as :func:`.spring_damper.add`.
+    """
+    row = builder.new_row(TYPE, name, body_i, point_i, body_j, point_j, frame=frame, axes=axes, ground=ground)
+    a = checks.axis_index(f"{name}.axis", axis)
+    gaps = (clearance, clearance) if np.ndim(clearance) == 0 else tuple(clearance)
+    if len(gaps) != 2:
+        raise _p.ParameterError(f"{name}.clearance", clearance, "one value or (negative side, positive side)", "m")
+    row["axis"] = a
+    row["k_curve"] = builder.curve_ref(f"{name}.curve", curve)
+    row["gap_neg"] = checks.clearance(f"{name}.clearance[0]", gaps[0])
+    row["gap_pos"] = checks.clearance(f"{name}.clearance[1]", gaps[1])
+    row["k"] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
+    row["c"] = _p.non_negative(f"{name}.damping", damping, "N s/m")
+    if row["k"] == 0.0 and row["k_curve"] < 0:
+        raise _p.ParameterError(f"{name}.stiffness", stiffness, "> 0 or a curve (a stop needs a stiffness)", "N/m")
+    relax = ()
+    if free_offset is None:
+        relax = ((L0 + a, 1),)
+    else:
+        row["L0"] = checks.vector(f"{name}.free_offset", free_offset, 3, "m")
+    return builder.append_row(row, relax=relax)

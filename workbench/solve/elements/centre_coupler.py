@@ -29,20 +29,32 @@ Outputs: ``force_N`` (axial, > 0 tension), ``d_ax_m``, ``u_y1_m``, ``u_z1_m``,
 from __future__ import annotations
 
 from ... import params as _p
+from ...coupling.records import CentreCoupler
 from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import attach
-from ..layout import (ACTIVE, BODY_I, BODY_J, CC_CLAT, CC_EV, CC_FLIP, CC_GEAR, CC_KSTOP, CC_LAT, CC_LBB, CC_LEN,
-                      CC_TRAVEL, CC_VERT, G_RI, G_RJ, G_VI, G_VJ, K_OMG, OUT)
-from ._pair import EPS_LENGTH, apply_wrench, car_end_frame, draft_gear_law
-
-OUTPUTS = ("force_N", "d_ax_m", "u_y1_m", "u_z1_m", "u_y2_m", "u_z2_m", "lateral_1_N", "lateral_2_N")
-N_STATES = 0
-PARAMETERS = {"lateral_damping": CC_CLAT}
+from ..layout import ACTIVE, BODY_I, BODY_J, EPS_LENGTH, L0, OUT
+from . import _pair
+from ._pair import apply_wrench, draft_gear_law, pair_kinematics
 
 _deflections = _kernel("centre_coupler_deflections").function
 _force = _kernel("centre_coupler_force").function
+_FORCE_PARAMS = tuple(p for p in _kernel("centre_coupler_force").params if p not in ("L0", "eps"))
+_GEAR_PARAMS = ("x_max", "ev", "k_stop")   # coupler_pair_force without the slack (zero here)
+assert set(_GEAR_PARAMS) < set(_kernel("coupler_pair_force").params)
+
+# reversal flags of car 1, car 2; draw-gear curves loading, unloading, mean; lateral and vertical restraint curves
+INTS = int_columns(flip=2, gear=3, lateral=1, vertical=1)
+# pivot to buffer beam l_bb [m] (kernel symbol; L0 = pivot-to-pivot length in the common column L0[0]),
+# draw-gear travel x_max [m], switch velocity ev [m/s], end stop k_stop [N/m], lateral damper at each beam [N s/m]
+FLOATS = float_columns(**{name: 1 for name in _FORCE_PARAMS + _GEAR_PARAMS}, c_lat=1)
+CC_FLIP, CC_GEAR, CC_LAT, CC_VERT = INTS["flip"], INTS["gear"], INTS["lateral"], INTS["vertical"]
+CC_LBB, CC_TRAVEL, CC_EV, CC_KSTOP, CC_CLAT = (FLOATS[n] for n in ("l_bb", "x_max", "ev", "k_stop", "c_lat"))
+OUTPUTS = ("force_N", "d_ax_m", "u_y1_m", "u_z1_m", "u_y2_m", "u_z2_m", "lateral_1_N", "lateral_2_N")
+TYPE = ElementType("centre_coupler", "cc", __name__, INTS, FLOATS, OUTPUTS, parameters={"lateral_damping": CC_CLAT},
+                   evaluate_args=("W.pair",), work_arrays=_pair.WORK_ARRAYS, make_work_arrays=_pair.work_arrays)
 
 
 @hot
@@ -59,18 +71,16 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, CC_FLIP])
-        b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, CC_FLIP + 1])
-        p1x, p1y, p1z = geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2]
-        p2x, p2y, p2z = geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2]
-        length = ft[e, CC_LEN]
+        (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+         a00, a01, a02, a10, a11, a12, a20, a21, a22,
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, CC_FLIP)
+        length = ft[e, L0]
         lbb = ft[e, CC_LBB]
         q = sc[0]
         qd = sc[1]
-        _deflections(p1x, p1y, p1z, p2x, p2y, p2z, geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2], geo[G_VJ, 0],
-                     geo[G_VJ, 1], geo[G_VJ, 2], kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2],
-                     kin[bj, K_OMG], kin[bj, K_OMG + 1], kin[bj, K_OMG + 2], a00, a01, a02, a10, a11, a12, a20,
-                     a21, a22, b00, b01, b02, b10, b11, b12, b20, b21, b22, length, lbb, EPS_LENGTH, q, qd)
+        _deflections(p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+                     a00, a01, a02, a10, a11, a12, a20, a21, a22, b00, b01, b02, b10, b11, b12, b20, b21, b22,
+                     length, lbb, EPS_LENGTH, q, qd)
         s_ax, v_ax, p_ax = draft_gear_law(nodes, index, g0, it[e, CC_GEAR], it[e, CC_GEAR + 1], it[e, CC_GEAR + 2],
                                           q[0], qd[0], 0.0, ft[e, CC_TRAVEL], ft[e, CC_EV], ft[e, CC_KSTOP])
         energy += v_ax
@@ -98,8 +108,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
     return energy, diss, 0.0
 
 
-def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, coupler, reversed_1: bool = False,
-                   reversed_2: bool = False) -> str:
+def add(builder, name: str, body_1, point_1, body_2, point_2, *, coupler, reversed_1: bool = False,
+        reversed_2: bool = False) -> str:
     """Add a semi-permanent centre coupler between the pivots ``point_1`` (car 1, ahead) and ``point_2`` (car 2).
 
     Parameters
@@ -110,28 +120,20 @@ def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, coup
     point_1, point_2 : sequence of 3 float
         Pivots in the body frames [m], ``coupler.length`` apart in the coupled state.
     coupler : workbench.coupling.CentreCoupler
+        It and its draw gear carry the kernels' parameters by name.
     reversed_1, reversed_2 : bool
         The body's x axis points backwards along the train.
     """
-    from .. import layout as L
-    from ...coupling.records import CentreCoupler
-    from . import CENTRE_COUPLER
-    from ._pair import draft_gear_curves, flip_code, restraint_curve
-
     if not isinstance(coupler, CentreCoupler):
         raise _p.ParameterError(f"{name}.coupler", type(coupler).__name__, "a workbench.coupling.CentreCoupler")
-    bi, bj, ints, floats = builder._common(name, CENTRE_COUPLER, body_1, point_1, body_2, point_2, "i", None,
-                                           "fixed")
-    ints[L.CC_FLIP] = flip_code(f"{name}.reversed_1", reversed_1)
-    ints[L.CC_FLIP + 1] = flip_code(f"{name}.reversed_2", reversed_2)
-    g = coupler.draw_gear
-    ints[L.CC_GEAR:L.CC_GEAR + 3] = draft_gear_curves(builder, g, f"{name}.draw_gear")
-    ints[L.CC_LAT] = restraint_curve(builder, coupler.lateral, f"{name}.lateral")
-    ints[L.CC_VERT] = restraint_curve(builder, coupler.vertical, f"{name}.vertical")
-    floats[L.CC_LEN] = coupler.length
-    floats[L.CC_LBB] = coupler.pivot_to_buffer_beam
-    floats[L.CC_TRAVEL] = g.travel
-    floats[L.CC_EV] = g.switch_velocity
-    floats[L.CC_KSTOP] = g.stop_stiffness
-    floats[L.CC_CLAT] = coupler.lateral_damping
-    return builder._add_row(name, CENTRE_COUPLER, bi, bj, ints, floats)
+    row = builder.new_row(TYPE, name, body_1, point_1, body_2, point_2)
+    row["flip"] = (_pair.flip_code(f"{name}.reversed_1", reversed_1),
+                   _pair.flip_code(f"{name}.reversed_2", reversed_2))
+    row["gear"] = _pair.draft_gear_curves(builder, coupler.draw_gear, f"{name}.draw_gear")
+    row["lateral"] = _pair.restraint_curve(builder, coupler.lateral, f"{name}.lateral")
+    row["vertical"] = _pair.restraint_curve(builder, coupler.vertical, f"{name}.vertical")
+    row["L0"] = (coupler.L0, 0.0, 0.0)
+    row.fill(_FORCE_PARAMS, coupler)
+    row.fill(_GEAR_PARAMS, coupler.draw_gear)
+    row["c_lat"] = coupler.lateral_damping
+    return builder.append_row(row)

@@ -23,20 +23,33 @@ Outputs: ``force_N`` (axial, > 0 tension), ``d_ax_m``, ``yaw_1_rad``,
 from __future__ import annotations
 
 from ... import params as _p
+from ...coupling.records import Drawbar
 from ...kernels import get as _kernel
 from .._jit import hot
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import attach
-from ..layout import (ACTIVE, BODY_I, BODY_J, DB_EV, DB_FLIP, DB_FREE, DB_GEAR, DB_KSTOP, DB_KTR, DB_LEN, DB_SLACK,
-                      DB_TRAVEL, G_RI, G_RJ, G_VI, G_VJ, K_OMG, OUT)
-from ._pair import EPS_LENGTH, apply_wrench, car_end_frame, draft_gear_law
-
-OUTPUTS = ("force_N", "d_ax_m", "yaw_1_rad", "pitch_1_rad", "yaw_2_rad", "pitch_2_rad", "stop_yaw_1_N_m",
-           "stop_pitch_1_N_m", "stop_yaw_2_N_m", "stop_pitch_2_N_m")
-N_STATES = 0
-PARAMETERS = {"K_tr": DB_KTR, "slack": DB_SLACK}
+from ..layout import ACTIVE, BODY_I, BODY_J, EPS_LENGTH, L0, OUT
+from . import _pair
+from ._pair import apply_wrench, draft_gear_law, pair_kinematics
 
 _deflections = _kernel("drawbar_deflections").function
 _force = _kernel("drawbar_force").function
+_FORCE_PARAMS = tuple(p for p in _kernel("drawbar_force").params if p not in ("L0", "eps"))
+_GEAR_PARAMS = _kernel("coupler_pair_force").params
+
+INTS = int_columns(flip=2, gear=3)   # reversal flags of car 1, car 2; draft-gear curves loading, unloading, mean
+# the kernels' parameters by their symbol names (L0 = tail-to-tail length in the common column L0[0]):
+# lever l_bar [m], yoke-stop stiffness K_tr [N/rad], free yaw and pitch gamma_yaw, gamma_pitch [rad];
+# slack g [m], draft-gear travel x_max [m], switch velocity ev [m/s], end stop k_stop [N/m]
+FLOATS = float_columns(**{name: 1 for name in _FORCE_PARAMS + _GEAR_PARAMS})
+DB_FLIP, DB_GEAR = INTS["flip"], INTS["gear"]
+DB_LBAR, DB_KTR, DB_FREE = FLOATS["l_bar"], FLOATS["K_tr"], FLOATS["gamma_yaw"]
+DB_SLACK, DB_TRAVEL, DB_EV, DB_KSTOP = FLOATS["g"], FLOATS["x_max"], FLOATS["ev"], FLOATS["k_stop"]
+assert FLOATS["gamma_pitch"] == DB_FREE + 1   # the loop reads the free pitch next to the free yaw
+OUTPUTS = ("force_N", "d_ax_m", "yaw_1_rad", "pitch_1_rad", "yaw_2_rad", "pitch_2_rad", "stop_yaw_1_N_m",
+           "stop_pitch_1_N_m", "stop_yaw_2_N_m", "stop_pitch_2_N_m")
+TYPE = ElementType("drawbar", "db", __name__, INTS, FLOATS, OUTPUTS, parameters={"K_tr": DB_KTR, "slack": DB_SLACK},
+                   evaluate_args=("W.pair",), work_arrays=_pair.WORK_ARRAYS, make_work_arrays=_pair.work_arrays)
 
 
 @hot
@@ -62,17 +75,16 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, DB_FLIP])
-        b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, DB_FLIP + 1])
-        p1x, p1y, p1z = geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2]
-        p2x, p2y, p2z = geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2]
-        length = ft[e, DB_LEN]
+        (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+         a00, a01, a02, a10, a11, a12, a20, a21, a22,
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, DB_FLIP)
+        length = ft[e, L0]
+        lever = ft[e, DB_LBAR]
         q = sc[0]
         qd = sc[1]
-        _deflections(p1x, p1y, p1z, p2x, p2y, p2z, geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2], geo[G_VJ, 0],
-                     geo[G_VJ, 1], geo[G_VJ, 2], kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2],
-                     kin[bj, K_OMG], kin[bj, K_OMG + 1], kin[bj, K_OMG + 2], a00, a01, a02, a10, a11, a12, a20,
-                     a21, a22, b00, b01, b02, b10, b11, b12, b20, b21, b22, length, EPS_LENGTH, q, qd)
+        _deflections(p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+                     a00, a01, a02, a10, a11, a12, a20, a21, a22, b00, b01, b02, b10, b11, b12, b20, b21, b22,
+                     length, EPS_LENGTH, q, qd)
         s_ax, v_ax, p_ax = draft_gear_law(nodes, index, g0, it[e, DB_GEAR], it[e, DB_GEAR + 1], it[e, DB_GEAR + 2],
                                           q[0], qd[0], ft[e, DB_SLACK], ft[e, DB_TRAVEL], ft[e, DB_EV],
                                           ft[e, DB_KSTOP])
@@ -83,12 +95,12 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         g_pitch = ft[e, DB_FREE + 1]
         for k in range(4):
             dz = _dead_band(q[1 + k], g_yaw if k % 2 == 0 else g_pitch)
-            energy += 0.5 * length * ktr * dz * dz
+            energy += 0.5 * lever * ktr * dz * dz
         f1v = sc[2]
         m1v = sc[3]
         m2v = sc[4]
         t_y1, t_p1, t_y2, t_p2 = _force(p1x, p1y, p1z, p2x, p2y, p2z, a00, a01, a02, a10, a11, a12, a20, a21, a22,
-                                        b00, b01, b02, b10, b11, b12, b20, b21, b22, s_ax, length, length, ktr,
+                                        b00, b01, b02, b10, b11, b12, b20, b21, b22, s_ax, length, lever, ktr,
                                         g_yaw, g_pitch, EPS_LENGTH, f1v, m1v, m2v)
         apply_wrench(kin, bi, bj, geo, f1v, m1v, m2v)
         eout[o] = s_ax
@@ -101,8 +113,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
     return energy, diss, 0.0
 
 
-def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, drawbar, reversed_1: bool = False,
-                   reversed_2: bool = False) -> str:
+def add(builder, name: str, body_1, point_1, body_2, point_2, *, drawbar, reversed_1: bool = False,
+        reversed_2: bool = False) -> str:
     """Add a drawbar / interlock coupler between the tail centres ``point_1`` (car 1, ahead) and ``point_2``.
 
     Parameters
@@ -113,27 +125,18 @@ def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, draw
     point_1, point_2 : sequence of 3 float
         Centres of the spherical tails (pin holes) in the body frames [m], ``drawbar.length`` apart coupled.
     drawbar : workbench.coupling.Drawbar
+        It and its draft gears carry the kernels' parameters by name.
     reversed_1, reversed_2 : bool
         The body's x axis points backwards along the train.
     """
-    from .. import layout as L
-    from ...coupling.records import Drawbar
-    from . import DRAWBAR
-    from ._pair import draft_gear_curves, flip_code
-
     if not isinstance(drawbar, Drawbar):
         raise _p.ParameterError(f"{name}.drawbar", type(drawbar).__name__, "a workbench.coupling.Drawbar")
-    bi, bj, ints, floats = builder._common(name, DRAWBAR, body_1, point_1, body_2, point_2, "i", None, "fixed")
-    ints[L.DB_FLIP] = flip_code(f"{name}.reversed_1", reversed_1)
-    ints[L.DB_FLIP + 1] = flip_code(f"{name}.reversed_2", reversed_2)
-    g = drawbar.draft_gears
-    ints[L.DB_GEAR:L.DB_GEAR + 3] = draft_gear_curves(builder, g, f"{name}.draft_gears")
-    floats[L.DB_LEN] = drawbar.length
-    floats[L.DB_SLACK] = drawbar.slack
-    floats[L.DB_TRAVEL] = g.travel
-    floats[L.DB_EV] = g.switch_velocity
-    floats[L.DB_KSTOP] = g.stop_stiffness
-    floats[L.DB_KTR] = drawbar.K_tr
-    floats[L.DB_FREE] = drawbar.yaw_free
-    floats[L.DB_FREE + 1] = drawbar.pitch_free
-    return builder._add_row(name, DRAWBAR, bi, bj, ints, floats)
+    row = builder.new_row(TYPE, name, body_1, point_1, body_2, point_2)
+    row["flip"] = (_pair.flip_code(f"{name}.reversed_1", reversed_1),
+                   _pair.flip_code(f"{name}.reversed_2", reversed_2))
+    row["gear"] = _pair.draft_gear_curves(builder, drawbar.draft_gears, f"{name}.draft_gears")
+    row["L0"] = (drawbar.L0, 0.0, 0.0)
+    row.fill(_FORCE_PARAMS, drawbar)
+    row["g"] = drawbar.g
+    row.fill(_GEAR_PARAMS, drawbar.draft_gears, skip=("g",))
+    return builder.append_row(row)

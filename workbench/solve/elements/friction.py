@@ -36,14 +36,20 @@ from __future__ import annotations
 
 import math
 
+from ... import params as _p
 from .._jit import hot
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import add_force, attach
-from ..layout import (ACTIVE, BODY_I, BODY_J, FR_GAIN, FR_MU, FR_N0, FR_SOURCE, FR_VF, G_E, G_RJ, G_VJ, K_OMG, K_POS,
-                      K_VEL, OUT)
+from ..layout import ACTIVE, BODY_I, BODY_J, G_E, G_RJ, G_VJ, K_OMG, K_POS, K_VEL, OUT
 
+INTS = int_columns(source=1)   # flat eout index of the normal-force source, -1 none (the builder resolves it)
+# friction coefficient [-], regularization velocity v_f [m/s], constant normal force [N], N = max(0, N0 + gain src)
+FLOATS = float_columns(mu=1, v_f=1, N0=1, gain=1)
+FR_SOURCE = INTS["source"]
+FR_MU, FR_VF, FR_N0, FR_GAIN = FLOATS["mu"], FLOATS["v_f"], FLOATS["N0"], FLOATS["gain"]
 OUTPUTS = ("force_x_N", "force_y_N", "normal_force_N", "slip_speed_m_per_s")
-N_STATES = 0
-PARAMETERS = {"mu": FR_MU, "v_f": FR_VF, "N0": FR_N0, "gain": FR_GAIN}
+TYPE = ElementType("friction", "fr", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={"mu": FR_MU, "v_f": FR_VF, "N0": FR_N0, "gain": FR_GAIN})
 
 
 @hot
@@ -98,3 +104,42 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         eout[o + 2] = normal
         eout[o + 3] = speed
     return 0.0, diss, 0.0
+
+
+def add(builder, name, body_i, body_j, point_j, *, mu, slip_velocity, normal_force=0.0, normal_from=None,
+        normal_gain=1.0, frame="i", axes=None) -> str:
+    """Add regularized Coulomb friction at a point of body j sliding on body i.
+
+    Parameters
+    ----------
+    body_i : str
+        Body (or ground) carrying the sliding plane.
+    body_j, point_j : str, 3 floats
+        Body and contact point in its frame [m].
+    mu : float
+        Friction coefficient mu0 [-], >= 0.
+    slip_velocity : float
+        Critical velocity v_f of the regularization [m/s], > 0.
+    normal_force : float
+        Constant part N0 of the normal force [N].
+    normal_from : (element name, output name) or None
+        Output of another (non-friction) element added to the normal force
+        as ``normal_gain * output``; N is clipped at >= 0.
+    normal_gain : float
+        Factor on that output [-] (e.g. -1 for a spring's ``force_z_N``,
+        negative in compression).
+    frame, axes :
+        The plane normal is element axis z (column 2 of ``axes``) in the
+        reference frame ``"i"`` (body i), ``"j"`` or ``"global"``.
+    """
+    row = builder.new_row(TYPE, name, body_i, (0, 0, 0), body_j, point_j, frame=frame, axes=axes)
+    row["mu"] = _p.non_negative(f"{name}.mu", mu)
+    row["v_f"] = _p.positive(f"{name}.slip_velocity", slip_velocity, "m/s")
+    row["N0"] = _p.finite(f"{name}.normal_force", normal_force, "N")
+    row["gain"] = _p.finite(f"{name}.normal_gain", normal_gain)
+    row["source"] = -1
+    if normal_from is None:
+        return builder.append_row(row)
+    if not (isinstance(normal_from, tuple) and len(normal_from) == 2):
+        raise _p.ParameterError(f"{name}.normal_from", normal_from, "(element name, output name)")
+    return builder.append_row(row, output_ref=("source", "normal_from", normal_from))

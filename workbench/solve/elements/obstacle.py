@@ -102,6 +102,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from ... import params as _p
 from ...contact import obstacles as _ob
 from ...contact.obstacles import (C_AX, C_AY, C_AZ, C_H, C_PX, C_PY, C_PZ, C_R, C_RHO, OUT_BFZ, OUT_DISS,
                                   OUT_ENERGY, OUT_FS, OUT_FXG, OUT_FY, OUT_FYG, OUT_FZ, OUT_FZG, OUT_LOWEST_Z,
@@ -109,22 +112,64 @@ from ...contact.obstacles import (C_AX, C_AY, C_AZ, C_H, C_PX, C_PY, C_PZ, C_R, 
                                   OUT_NORMAL_SUM, OUT_OVERFLOW, OUT_S, OUT_SINKAGE, OUT_Y, OUT_Z, SLOT_EVENT,
                                   SLOT_FEATURE, SLOT_FORCE, SLOT_V0, candidate_forces, global_to_track)
 from ...track.alignment import N_STATE as _N_TRACK_STATE
+from .. import checks
 from .._jit import hot
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import add_force, add_moment
-from ..layout import (ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_TC, K_TS, K_VEL, OB_MAX_ACTIVE, OB_N_OUT,
-                      OB_N_SLOT, OB_N_TRACK_STATE, OB_ZCLEAR, OUT)
+from ..layout import ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_TC, K_TS, K_VEL, OUT
 
+INTS = int_columns()
+FLOATS = float_columns(z_clear=1)   # track height [m] above which a candidate's lowest point touches nothing
+OB_ZCLEAR = FLOATS["z_clear"]
 OUTPUTS = ("force_s_N", "force_y_N", "force_z_N", "force_x_global_N", "force_y_global_N", "force_z_global_N",
            "normal_force_sum_N", "max_penetration_m", "n_active", "ballast_sinkage_m", "ballast_force_z_N",
            "s_m", "y_m", "z_m", "lowest_point_z_m", "elastic_energy_J", "dissipated_power_W", "slot_overflow")
 N_OUTPUTS = len(OUTPUTS)
-N_STATES = 0
-PARAMETERS = {}
 #: margin [m] above the highest feature top beyond which a candidate is not projected (module docstring)
 CLEAR_MARGIN = 0.05
-# the run's scratch (layout.Work.ob_*) has the obstacle module's sizes
-assert (OB_MAX_ACTIVE, OB_N_SLOT, OB_N_OUT, OB_N_TRACK_STATE) == (_ob.MAX_ACTIVE, _ob.N_SLOT, _ob.N_OUT,
-                                                                  _N_TRACK_STATE)
+_EMPTY = []   # ObstacleSet(()) for Systems without obstacle contact, built once on first use
+
+
+def _system_arrays(store, rows, slot) -> dict:
+    """The obstacle set's tables and the candidate table (C_BODY = body slot) in row order; an empty set if none."""
+    obstacles = store.get("obstacles")
+    if obstacles is None:
+        if not _EMPTY:
+            _EMPTY.append(_ob.ObstacleSet(()))
+        obstacles = _EMPTY[0]
+    candidates = store.get("candidates", {})
+    cand = np.zeros((len(rows), _ob.N_CCOL))
+    for k, (_ints, _floats, el) in enumerate(rows):
+        cand[k] = candidates[el.name].row()
+        cand[k, _ob.C_BODY] = slot[el.body_j]
+    return {"ob_tables": obstacles.tables, "ob_cand": np.ascontiguousarray(cand)}
+
+
+def _work_arrays(S) -> dict:
+    """Impact-velocity slots (empty: feature -1, event -1, as contact.obstacles.new_contact_state) and scratch."""
+    n = S.ob_cand.shape[0]
+    slots = np.zeros((n, _ob.MAX_ACTIVE, _ob.N_SLOT))
+    slots[:, :, SLOT_FEATURE] = -1.0
+    slots[:, :, SLOT_EVENT] = -1.0
+    return dict(ob_slots=slots, ob_out=np.zeros((n, _ob.N_OUT)), ob_st=np.zeros(_N_TRACK_STATE), ob_Q=np.eye(3),
+                ob_vec=np.zeros((4, 3)), ob_fl=np.zeros((0, 6)), ob_gl=np.zeros((0, 3)))
+
+
+TYPE = ElementType(
+    "obstacle", "ob", __name__, INTS, FLOATS, OUTPUTS,
+    evaluate_args=("S.track", "S.ob_tables", "S.ob_cand", "W.ob_slots", "W.ob_out", "W.ob_st", "W.ob_Q", "W.ob_vec",
+                   "W.ob_fl", "W.ob_gl"),
+    system_arrays=(("ob_tables", "tuple", "contact.obstacles.ObstacleSet.tables of the System's one set (empty if none)"),
+                   ("ob_cand", "np.ndarray", "(n_obstacle_rows, N_CCOL) CandidateSet.table, C_BODY = body slot")),
+    work_arrays=(("ob_slots", "np.ndarray", "(n_cand, MAX_ACTIVE, N_SLOT) impact-velocity slots (obstacle; accepted steps only)"),
+                 ("ob_out", "np.ndarray", "(n_cand, N_OUT) candidate_forces output rows of the last evaluation"),
+                 ("ob_st", "np.ndarray", "(N_STATE,) alignment state at a candidate's foot point"),
+                 ("ob_Q", "np.ndarray", "(3, 3) track frame there (track -> global)"),
+                 ("ob_vec", "np.ndarray", "(4, 3) candidate centre (s, y, z), axis, velocity, omega in the track frame"),
+                 ("ob_fl", "np.ndarray", "(0, 6) feature loads (not accumulated by the engine)"),
+                 ("ob_gl", "np.ndarray", "(0, 3) group loads (not accumulated by the engine)")),
+    make_system_arrays=_system_arrays, make_work_arrays=_work_arrays, accepted_step="update_slots",
+    projects_body_j=True)   # the projection of body j starts the candidates' search
 
 
 @hot
@@ -137,8 +182,7 @@ def _free_slots(slots, e):
 
 
 @hot
-def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, align, tables, cand, slots, res, st, Q, vec,
-             fl, gl, update):
+def _forces(it, ft, kin, R, TT, eout, align, tables, cand, slots, res, st, Q, vec, fl, gl, update):
     """Obstacle forces of every candidate; returns (elastic energy [J], dissipated power [W], 0).
 
     ``align``: the alignment tables; ``tables``, ``cand``: obstacle set and candidate table; ``slots``: the
@@ -252,6 +296,18 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, align, tabl
 
 
 @hot
+def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, align, tables, cand, slots, res, st, Q, vec,
+             fl, gl):
+    """Obstacle forces of every candidate; returns (elastic energy [J], dissipated power [W], 0).
+
+    ``align``: the alignment tables; ``tables``, ``cand``: obstacle set and candidate table; ``slots``: the
+    impact-velocity slots (read only here); ``res`` (n, N_OUT) the candidates' output rows; ``st``, ``Q``,
+    ``vec``, ``fl``, ``gl``: scratch (see the type's work arrays).
+    """
+    return _forces(it, ft, kin, R, TT, eout, align, tables, cand, slots, res, st, Q, vec, fl, gl, False)
+
+
+@hot
 def update_slots(S, W):
     """Store impact velocities and free separated pairs at an accepted state (the last evaluation's ``kin``).
 
@@ -260,6 +316,96 @@ def update_slots(S, W):
     """
     if S.ob_i.shape[0] == 0:
         return
-    evaluate(S.ob_i, S.ob_f, S.curve_nodes, S.curve_index, S.curve_g0, W.eout, W.eout, W.kin, W.R, W.TT, W.geo,
-             W.eout, S.track, S.ob_tables, S.ob_cand, W.ob_slots, W.ob_out, W.ob_st, W.ob_Q, W.ob_vec, W.ob_fl,
-             W.ob_gl, True)
+    _forces(S.ob_i, S.ob_f, W.kin, W.R, W.TT, W.eout, S.track, S.ob_tables, S.ob_cand, W.ob_slots, W.ob_out,
+            W.ob_st, W.ob_Q, W.ob_vec, W.ob_fl, W.ob_gl, True)
+
+
+def add(builder, name, obstacles, candidates, *, bodies=None) -> tuple:
+    """Add candidate contact shapes on bodies against track-mounted obstacles.
+
+    One element per candidate, named ``<name>_<candidate name>`` (``<name>_<k>`` for an unnamed
+    one), body i the ground; channels ``<element>_force_s_N`` ... (the type's ``OUTPUTS``).
+
+    Parameters
+    ----------
+    name : str
+        Prefix of the element names.
+    obstacles : workbench.contact.obstacles.ObstacleSet
+        Sleepers, fasteners, rails, walls, ballast (:func:`workbench.contact.obstacles.track_obstacles`).
+        One obstacle set per System: every call must pass the same object.
+    candidates : sequence of (body, ContactCandidate), or a CandidateSet
+        Each candidate with the body that carries it (a body name); for a
+        :class:`~workbench.contact.obstacles.CandidateSet` the bodies are
+        ``bodies`` (one name, or one per candidate) or, without it, each
+        candidate's ``body`` index taken as a builder body index. Points
+        and axes are in the body frame [m].
+    bodies : str or sequence of str, optional
+        Bodies of a CandidateSet's candidates.
+
+    Returns
+    -------
+    tuple of str
+        The element names, in candidate order.
+    """
+    if not isinstance(name, str) or not name:
+        raise _p.ParameterError("name", name, "a non-empty string")
+    if not isinstance(obstacles, _ob.ObstacleSet):
+        raise _p.ParameterError(f"{name}.obstacles", type(obstacles).__name__,
+                                "a workbench.contact.obstacles.ObstacleSet (track_obstacles)")
+    store = builder.type_store(TYPE)
+    if store.get("obstacles") is not None and obstacles is not store["obstacles"]:
+        raise _p.ParameterError(f"{name}.obstacles", obstacles.description or "another ObstacleSet",
+                                "the ObstacleSet already used by this System (one obstacle set per System; "
+                                "merge features with ObstacleSet.with_features)")
+    if isinstance(candidates, _ob.CandidateSet):
+        cands = candidates.candidates
+        if bodies is None:
+            refs = [c.body for c in cands]
+        elif isinstance(bodies, str):
+            refs = [bodies] * len(cands)
+        else:
+            refs = list(bodies)
+            if len(refs) != len(cands):
+                raise _p.ParameterError(f"{name}.bodies", bodies, f"one body per candidate ({len(cands)})")
+        pairs = list(zip(refs, cands))
+    elif bodies is not None:
+        raise _p.ParameterError(f"{name}.bodies", bodies, "None unless candidates is a CandidateSet")
+    else:
+        try:
+            pairs = [tuple(p) for p in candidates]
+        except TypeError:
+            raise _p.ParameterError(f"{name}.candidates", type(candidates).__name__,
+                                    "a sequence of (body name, ContactCandidate) or a CandidateSet") from None
+    if not pairs:
+        raise _p.ParameterError(f"{name}.candidates", candidates, "at least one candidate")
+    rows = []
+    for k, pair in enumerate(pairs):
+        if len(pair) != 2 or not isinstance(pair[1], _ob.ContactCandidate):
+            raise _p.ParameterError(f"{name}.candidates[{k}]", pair, "a (body name, ContactCandidate) pair")
+        ref, cand = pair
+        el = f"{name}_{cand.name or k}"
+        bj = builder.body_ref(f"{el}.body", ref)
+        if bj == checks.GROUND:
+            raise _p.ParameterError(f"{el}.body", ref, "a body (not the ground)")
+        rows.append((el, bj, cand))
+    names = [r[0] for r in rows]
+    if len(set(names)) != len(names):
+        raise _p.ParameterError(f"{name}.candidates", names, "candidates with unique names")
+    # height broad phase: highest feature top (ballast surface included) plus the element's margin
+    feats, bal = obstacles.tables[0], obstacles.tables[6]
+    tops = list(feats[:, _ob.F_Z1]) + ([bal[_ob.B_ZS]] if bal[_ob.B_ON] != 0.0 else [])
+    z_clear = (max(tops) + CLEAR_MARGIN) if tops else -math.inf
+    out = []
+    candidates = store.setdefault("candidates", {})   # element name -> ContactCandidate
+    for el, bj, cand in rows:
+        row = builder.new_row(TYPE, el, checks.GROUND, (0.0, 0.0, 0.0), bj, cand.point)
+        row["z_clear"] = float(z_clear)
+        candidates[el] = cand
+        out.append(builder.append_row(row))
+    store["obstacles"] = obstacles
+    return tuple(out)
+
+
+def obstacle_set(builder):
+    """The builder's one :class:`~workbench.contact.obstacles.ObstacleSet` (None until obstacle contact is added)."""
+    return builder.type_store(TYPE).get("obstacles")

@@ -24,19 +24,29 @@ points along its -x1 axis, towards car 2), ``d_x_m``, ``d_y_m``, ``d_z_m``,
 from __future__ import annotations
 
 from ... import params as _p
+from ...coupling.records import OverturningCoupler
 from ...kernels import get as _kernel
 from .._jit import hot
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import attach
-from ..layout import (ACTIVE, BODY_I, BODY_J, G_RI, G_RJ, G_VI, G_VJ, K_OMG, OC_C, OC_FLIP, OC_K, OC_PSIFREE,
-                      OC_YFREE, OUT)
-from ._pair import apply_wrench, car_end_frame
-
-OUTPUTS = ("force_N", "d_x_m", "d_y_m", "d_z_m", "roll_rad", "pitch_rad", "yaw_rad")
-N_STATES = 0
-PARAMETERS = {"k_x": OC_K, "k_y": OC_K + 1, "k_z": OC_K + 2, "k_roll": OC_K + 3, "k_pitch": OC_K + 4,
-              "k_yaw": OC_K + 5, "c_x": OC_C, "c_y": OC_C + 1, "c_z": OC_C + 2}
+from ..layout import ACTIVE, BODY_I, BODY_J, OUT
+from . import _pair
+from ._pair import apply_wrench, pair_kinematics
 
 _force = _kernel("overturning_coupler_force").function
+
+INTS = int_columns(flip=2)   # reversal flags of car 1, car 2
+# the kernel's parameters by their symbol names: k_x, k_y, k_z [N/m], k_roll, k_pitch, k_yaw [N m/rad],
+# lateral free play y_free [m], free yaw psi_free [rad], c_x, c_y, c_z [N s/m]
+FLOATS = float_columns(**{name: 1 for name in _kernel("overturning_coupler_force").params})
+OC_FLIP = INTS["flip"]
+OC_K, OC_YFREE, OC_PSIFREE, OC_C = FLOATS["k_x"], FLOATS["y_free"], FLOATS["psi_free"], FLOATS["c_x"]
+assert FLOATS["k_yaw"] == OC_K + 5 and FLOATS["c_z"] == OC_C + 2   # the loop reads them in this order
+OUTPUTS = ("force_N", "d_x_m", "d_y_m", "d_z_m", "roll_rad", "pitch_rad", "yaw_rad")
+TYPE = ElementType("overturning_coupler", "oc", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={n: FLOATS[n] for n in ("k_x", "k_y", "k_z", "k_roll", "k_pitch", "k_yaw", "c_x",
+                                                       "c_y", "c_z")},
+                   evaluate_args=("W.pair",), work_arrays=_pair.WORK_ARRAYS, make_work_arrays=_pair.work_arrays)
 
 
 @hot
@@ -53,14 +63,9 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, OC_FLIP])
-        b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, OC_FLIP + 1])
-        p1x, p1y, p1z = geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2]
-        p2x, p2y, p2z = geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2]
-        v1x, v1y, v1z = geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2]
-        v2x, v2y, v2z = geo[G_VJ, 0], geo[G_VJ, 1], geo[G_VJ, 2]
-        w1x, w1y, w1z = kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2]
-        w2x, w2y, w2z = kin[bj, K_OMG], kin[bj, K_OMG + 1], kin[bj, K_OMG + 2]
+        (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
+         a00, a01, a02, a10, a11, a12, a20, a21, a22,
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, OC_FLIP)
         f1v = sc[0]
         m1v = sc[1]
         m2v = sc[2]
@@ -86,8 +91,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
     return energy, diss, 0.0
 
 
-def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, coupler, reversed_1: bool = False,
-                   reversed_2: bool = False) -> str:
+def add(builder, name: str, body_1, point_1, body_2, point_2, *, coupler, reversed_1: bool = False,
+        reversed_2: bool = False) -> str:
     """Add the overturning paper's coupler between the coupling points of car 1 (ahead) and car 2 (behind).
 
     Parameters
@@ -98,23 +103,14 @@ def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, coup
     point_1, point_2 : sequence of 3 float
         Coupling points in the body frames [m] (coincident in the coupled state).
     coupler : workbench.coupling.OverturningCoupler
+        It carries the kernel's parameters by name.
     reversed_1, reversed_2 : bool
         The body's x axis points backwards along the train.
     """
-    from .. import layout as L
-    from ...coupling.records import OverturningCoupler
-    from . import OVERTURNING_COUPLER
-    from ._pair import flip_code
-
     if not isinstance(coupler, OverturningCoupler):
         raise _p.ParameterError(f"{name}.coupler", type(coupler).__name__, "a workbench.coupling.OverturningCoupler")
-    bi, bj, ints, floats = builder._common(name, OVERTURNING_COUPLER, body_1, point_1, body_2, point_2, "i", None,
-                                           "fixed")
-    ints[L.OC_FLIP] = flip_code(f"{name}.reversed_1", reversed_1)
-    ints[L.OC_FLIP + 1] = flip_code(f"{name}.reversed_2", reversed_2)
-    k_x, k_y, k_z, k_roll, k_pitch, k_yaw, y_free, psi_free, c_x, c_y, c_z = coupler.params()
-    floats[L.OC_K:L.OC_K + 6] = [k_x, k_y, k_z, k_roll, k_pitch, k_yaw]
-    floats[L.OC_YFREE] = y_free
-    floats[L.OC_PSIFREE] = psi_free
-    floats[L.OC_C:L.OC_C + 3] = [c_x, c_y, c_z]
-    return builder._add_row(name, OVERTURNING_COUPLER, bi, bj, ints, floats)
+    row = builder.new_row(TYPE, name, body_1, point_1, body_2, point_2)
+    row["flip"] = (_pair.flip_code(f"{name}.reversed_1", reversed_1),
+                   _pair.flip_code(f"{name}.reversed_2", reversed_2))
+    row.fill(_kernel("overturning_coupler_force").params, coupler)
+    return builder.append_row(row)

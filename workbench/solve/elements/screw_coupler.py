@@ -35,16 +35,24 @@ from ... import params as _p
 from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import apply_line_force, attach
-from ..layout import ACTIVE, G_RI, G_RJ, G_VI, G_VJ, L0, OUT, SC_C, SC_CURVE, SC_LIMIT
-from ._pair import EPS_LENGTH
-
-OUTPUTS = ("force_N", "elongation_m", "elongation_rate_m_per_s", "margin_N")
-N_STATES = 0
-PARAMETERS = {"screw_length": L0, "damping": SC_C, "limit_load": SC_LIMIT}
+from ..layout import ACTIVE, EPS_LENGTH, G_RI, G_RJ, G_VI, G_VJ, L0, OUT
+from . import _pair
 
 _elongation = _kernel("screw_coupler_elongation").function
 _force = _kernel("screw_coupler_force").function
+
+INTS = int_columns(curve=1)   # curve id of f_h(e) [N vs m]
+# the force kernel's parameters by their symbol names (L0 = screw length in the common column L0[0]):
+# damping c_h [N s/m], limit load F_lim [N]
+FLOATS = float_columns(**{name: 1 for name in _kernel("screw_coupler_force").params if name not in ("L0", "eps")})
+SC_CURVE = INTS["curve"]
+SC_C, SC_LIMIT = FLOATS["c_h"], FLOATS["F_lim"]
+OUTPUTS = ("force_N", "elongation_m", "elongation_rate_m_per_s", "margin_N")
+TYPE = ElementType("screw_coupler", "sc", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={"screw_length": L0, "damping": SC_C, "limit_load": SC_LIMIT},
+                   evaluate_args=("W.pair",), work_arrays=_pair.WORK_ARRAYS, make_work_arrays=_pair.work_arrays)
 
 
 @hot
@@ -87,8 +95,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
     return energy, diss, work
 
 
-def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, characteristic, screw_length: float,
-                   damping: float, limit_load: float) -> str:
+def add(builder, name: str, body_1, point_1, body_2, point_2, *, characteristic, screw_length: float,
+        damping: float, limit_load: float) -> str:
     """Add a screw coupler between the hook ``point_1`` of car 1 (ahead) and ``point_2`` of car 2 (behind).
 
     Parameters
@@ -109,16 +117,12 @@ def add_to_builder(builder, name: str, body_1, point_1, body_2, point_2, *, char
     limit_load : float
         F_lim [N], > 0 (output ``margin_N``).
 
-    Use :meth:`workbench.solve.SystemBuilder.add_screw_coupling_set` for a
-    whole gap (coupler and both buffer pairs) from a record.
+    A whole gap (coupler and both buffer pairs) from a ``ScrewCouplingSet`` is assembled by
+    :func:`workbench.vehicle.trainset.build_trainset`.
     """
-    from .. import layout as L
-    from . import SCREW_COUPLER
-    from ._pair import characteristic_curve
-
-    bi, bj, ints, floats = builder._common(name, SCREW_COUPLER, body_1, point_1, body_2, point_2, "i", None, "fixed")
-    ints[L.SC_CURVE] = characteristic_curve(builder, characteristic, f"{name}.characteristic")
-    floats[L.L0] = _p.positive(f"{name}.screw_length", screw_length, "m")
-    floats[L.SC_C] = _p.non_negative(f"{name}.damping", damping, "N s/m")
-    floats[L.SC_LIMIT] = _p.positive(f"{name}.limit_load", limit_load, "N")
-    return builder._add_row(name, SCREW_COUPLER, bi, bj, ints, floats)
+    row = builder.new_row(TYPE, name, body_1, point_1, body_2, point_2)
+    row["curve"] = _pair.characteristic_curve(builder, characteristic, f"{name}.characteristic")
+    row["L0"] = (_p.positive(f"{name}.screw_length", screw_length, "m"), 0.0, 0.0)
+    row["c_h"] = _p.non_negative(f"{name}.damping", damping, "N s/m")
+    row["F_lim"] = _p.positive(f"{name}.limit_load", limit_load, "N")
+    return builder.append_row(row)

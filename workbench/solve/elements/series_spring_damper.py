@@ -34,16 +34,31 @@ Outputs: ``force_N`` (F), ``series_force_N`` (F_s), ``extension_m`` (u),
 
 from __future__ import annotations
 
+import math
+
+from ... import params as _p
+from .. import checks
+from .. import curves as _curves
 from .._jit import hot
 from ..curves import curve_energy, curve_value
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import apply_frame_force, apply_line_force, attach, deflection, line_geometry
-from ..layout import (ACTIVE, G_D, G_DD, G_E, L0, OUT, SS_AXIS, SS_C, SS_CINV, SS_K, SS_KCURVE, SS_KSTOP, SS_LINE,
-                      SS_STOPCURVE, SS_STROKE_NEG, SS_STROKE_POS, STATE)
+from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT, STATE
 from .bumpstop import stop_force
 
+# line: 1 along the line between the points, 0 along element axis `axis`; curve ids, -1 none: series spring
+# force vs extension, the INVERSE damper law (velocity vs force), stop force vs penetration beyond the stroke
+INTS = int_columns(line=1, axis=1, k_curve=1, c_inverse=1, stop_curve=1)
+# series stiffness [N/m], damping [N s/m] (when no damper curve), strokes [m], linear stop stiffness [N/m]
+FLOATS = float_columns(k=1, c=1, stroke_neg=1, stroke_pos=1, k_stop=1)
+SS_LINE, SS_AXIS, SS_KCURVE, SS_CINV, SS_STOPCURVE = (INTS[n] for n in ("line", "axis", "k_curve", "c_inverse",
+                                                                          "stop_curve"))
+SS_K, SS_C, SS_STROKE_NEG, SS_STROKE_POS, SS_KSTOP = (FLOATS[n] for n in ("k", "c", "stroke_neg", "stroke_pos",
+                                                                          "k_stop"))
 OUTPUTS = ("force_N", "series_force_N", "extension_m", "damper_extension_m")
-N_STATES = 1
-PARAMETERS = {"k": SS_K, "c": SS_C, "stroke_neg": SS_STROKE_NEG, "stroke_pos": SS_STROKE_POS, "k_stop": SS_KSTOP}
+TYPE = ElementType("series_spring_damper", "ss", __name__, INTS, FLOATS, OUTPUTS, n_states=1,
+                   parameters={"k": SS_K, "c": SS_C, "stroke_neg": SS_STROKE_NEG, "stroke_pos": SS_STROKE_POS,
+                               "k_stop": SS_KSTOP})
 
 
 @hot
@@ -107,3 +122,82 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         else:
             work += apply_frame_force(it, e, kin, geo, geo[G_E, a] * f, geo[G_E + 1, a] * f, geo[G_E + 2, a] * f)
     return energy, diss, work
+
+
+def add(builder, name, body_i, point_i, body_j, point_j, *, stiffness, damping=None, stiffness_curve=None,
+        damping_curve=None, along="line", stroke=(math.inf, math.inf), stop_stiffness=0.0, stop_curve=None,
+        free_length=None, frame="i", axes=None, ground="fixed") -> str:
+    """Add a spring in series with a damper, with optional end stops.
+
+    Parameters
+    ----------
+    stiffness : float
+        Series stiffness [N/m], > 0 unless ``stiffness_curve`` is given.
+    damping : float or None
+        Linear damping [N s/m], > 0; or None with a ``damping_curve``.
+    stiffness_curve : curve id or None
+        Series spring force [N] vs spring extension [m] (added to the linear part).
+    damping_curve : curve id or None
+        Damper force [N] vs damper velocity [m/s], strictly increasing
+        through (0, 0) with linear extrapolation (it is inverted).
+    along : {"line", "x", "y", "z"}
+        Along the line between the points (large-motion exact) or one element axis.
+    stroke : (float, float)
+        Free stroke [m] in compression and extension before the end stops;
+        ``math.inf``: no stop.
+    stop_stiffness : float
+        End-stop stiffness [N/m]; ``stop_curve``: stop force vs penetration.
+    free_length : float or None
+        Length (line) or axis offset at which the element is relaxed [m];
+        None: the initial configuration.
+    Other parameters as :func:`.spring_damper.add`.
+    """
+    row = builder.new_row(TYPE, name, body_i, point_i, body_j, point_j, frame=frame, axes=axes, ground=ground)
+    line = along == "line"
+    a = 0 if line else checks.axis_index(f"{name}.along", along)
+    row["line"] = 1 if line else 0
+    row["axis"] = a
+    row["k_curve"] = builder.curve_ref(f"{name}.stiffness_curve", stiffness_curve)
+    row["k"] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
+    if row["k"] == 0.0 and row["k_curve"] < 0:
+        raise _p.ParameterError(f"{name}.stiffness", stiffness, "> 0 or a stiffness_curve", "N/m")
+    c = builder.curve_ref(f"{name}.damping_curve", damping_curve)
+    if c >= 0:
+        xa, ya, mode = builder.curve_data(c)
+        if mode != _curves.EXTRAPOLATION["linear"] or not _curves.is_non_decreasing_through_origin(xa, ya, mode):
+            raise _p.ParameterError(f"{name}.damping_curve", damping_curve, "strictly increasing through (0, 0) "
+                                    "with linear extrapolation (the series damper law is inverted)")
+        ix, iy = _curves.invert(xa, ya, f"{name}.damping_curve")
+        row["c_inverse"] = builder.add_curve(ix, iy)
+        row["c"] = 0.0 if damping is None else _p.non_negative(f"{name}.damping", damping, "N s/m")
+    else:
+        row["c_inverse"] = -1
+        row["c"] = _p.positive(f"{name}.damping", damping, "N s/m")
+    strokes = tuple(stroke)
+    if len(strokes) != 2:
+        raise _p.ParameterError(f"{name}.stroke", stroke, "(compression, extension)", "m")
+    row["stroke_neg"] = checks.clearance(f"{name}.stroke[0]", strokes[0])
+    row["stroke_pos"] = checks.clearance(f"{name}.stroke[1]", strokes[1])
+    row["k_stop"] = _p.non_negative(f"{name}.stop_stiffness", stop_stiffness, "N/m")
+    row["stop_curve"] = builder.curve_ref(f"{name}.stop_curve", stop_curve)
+    column = L0 if line else L0 + a
+    relax = ()
+    if free_length is None:
+        relax = ((column, 2),)
+    else:
+        row.floats[column] = _p.finite(f"{name}.free_length", free_length, "m")
+    return builder.append_row(row, relax=relax)
+
+
+def add_yaw_damper(builder, name, body_i, point_i, body_j, point_j, *, series_stiffness, damping=None,
+                   damping_curve=None, stroke, stop_stiffness, stop_curve=None, free_length=None,
+                   ground="fixed") -> str:
+    """Add a yaw damper: series stiffness + (nonlinear) damper along the line + end stops.
+
+    A series spring-damper (:func:`add`) along the line between the points;
+    ``stroke`` = (compression, extension) [m] before the end stops of
+    stiffness ``stop_stiffness`` [N/m] (and/or ``stop_curve``).
+    """
+    return add(builder, name, body_i, point_i, body_j, point_j, stiffness=series_stiffness, damping=damping,
+               damping_curve=damping_curve, along="line", stroke=stroke, stop_stiffness=stop_stiffness,
+               stop_curve=stop_curve, free_length=free_length, ground=ground)

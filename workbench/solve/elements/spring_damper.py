@@ -18,14 +18,23 @@ Outputs: ``force_{x,y,z}_N`` (f, element axes) and ``deflection_{x,y,z}_m`` (d).
 
 from __future__ import annotations
 
+from ... import params as _p
+from .. import checks
+from .. import curves as _curves
 from .._jit import hot
 from ..curves import curve_energy, curve_value
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import apply_frame_force, attach, deflection
-from ..layout import ACTIVE, G_D, G_DD, G_E, OUT, SD_C, SD_CCURVE, SD_K, SD_KCURVE
+from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT
 
+INTS = int_columns(k_curve=3, c_curve=3)     # curve ids (force vs deflection, force vs rate) per axis, -1 none
+FLOATS = float_columns(k=3, c=3)             # linear stiffness [N/m] and damping [N s/m] per axis
+SD_KCURVE, SD_CCURVE = INTS["k_curve"], INTS["c_curve"]
+SD_K, SD_C = FLOATS["k"], FLOATS["c"]
 OUTPUTS = ("force_x_N", "force_y_N", "force_z_N", "deflection_x_m", "deflection_y_m", "deflection_z_m")
-N_STATES = 0
-PARAMETERS = {"k_x": SD_K, "k_y": SD_K + 1, "k_z": SD_K + 2, "c_x": SD_C, "c_y": SD_C + 1, "c_z": SD_C + 2}
+TYPE = ElementType(
+    "spring_damper", "sd", __name__, INTS, FLOATS, OUTPUTS,
+    parameters={"k_x": SD_K, "k_y": SD_K + 1, "k_z": SD_K + 2, "c_x": SD_C, "c_y": SD_C + 1, "c_z": SD_C + 2})
 
 
 @hot
@@ -72,3 +81,70 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             fz += geo[G_E + 2, k] * f
         work += apply_frame_force(it, e, kin, geo, fx, fy, fz)
     return energy, diss, work
+
+
+def add(builder, name, body_i, point_i, body_j, point_j, *, stiffness=0.0, damping=0.0,
+        stiffness_curves=(None, None, None), damping_curves=(None, None, None), free_offset=None, frame="i",
+        axes=None, ground="fixed") -> str:
+    """Add a spring and damper along up to three element axes.
+
+    Parameters
+    ----------
+    builder : SystemBuilder
+    name : str
+        Unique element name; channels ``<name>_force_x_N`` ... ``<name>_deflection_z_m``.
+    body_i, body_j : str
+        Body names (``"ground"`` for the fixed ground).
+    point_i, point_j : sequence of 3 float
+        Attachment points in the bodies' frames [m].
+    stiffness : float or 3 floats
+        Linear stiffness per element axis [N/m], >= 0 (0: none).
+    damping : float or 3 floats
+        Linear damping per element axis [N s/m], >= 0.
+    stiffness_curves, damping_curves : 3 curve ids or None
+        Tabulated force vs deflection [N vs m] and force vs deflection
+        rate [N vs m/s] per axis, added to the linear parts. Damper curves
+        must be passive (non-decreasing through the origin).
+    free_offset : 3 floats or None
+        Deflection origin L0 per axis [m]; None: the initial configuration.
+    frame : {"i", "j", "global"}
+        Reference frame of the element axes.
+    axes : 3x3 rotation or None
+        Element axes (columns) in the reference frame; None: identity.
+    ground : {"fixed", "track"}
+        With body_i = "ground": a fixed point, or one that follows the
+        track at body j's projected s (point_i in the track frame; the
+        element axes then refer to the track frame).
+    """
+    row = builder.new_row(TYPE, name, body_i, point_i, body_j, point_j, frame=frame, axes=axes, ground=ground)
+    row["k"] = checks.three(f"{name}.stiffness", stiffness, "N/m")
+    row["c"] = checks.three(f"{name}.damping", damping, "N s/m")
+    row["k_curve"] = [builder.curve_ref(f"{name}.stiffness_curves[{k}]", tuple(stiffness_curves)[k])
+                      for k in range(3)]
+    row["c_curve"] = [builder.damper_curve(f"{name}.damping_curves[{k}]", tuple(damping_curves)[k])
+                      for k in range(3)]
+    relax = ()
+    if free_offset is None:
+        relax = tuple((L0 + k, 3 + k) for k in range(3))
+    else:
+        row["L0"] = checks.vector(f"{name}.free_offset", free_offset, 3, "m")
+    return builder.append_row(row, relax=relax)
+
+
+def add_two_stage(builder, name, body_i, point_i, body_j, point_j, *, k1, k2, switch_deflection, axis="z",
+                  damping=0.0, free_offset=None, frame="i", axes=None, ground="fixed") -> str:
+    """Add a two-stage spring group along one axis (e.g. the K6 bogie's coil groups): a spring_damper row.
+
+    The characteristic is :func:`..curves.two_stage_characteristic` (k1 [N/m],
+    then k2 [N/m] beyond the compression ``switch_deflection`` [m]); the other
+    two axes carry nothing. ``damping`` [N s/m] acts along the same axis.
+    Other parameters as :func:`add`.
+    """
+    a = checks.axis_index(f"{name}.axis", axis)
+    c = builder.add_curve(*_curves.two_stage_characteristic(k1, k2, switch_deflection))
+    curves = [None, None, None]
+    curves[a] = c
+    damp = [0.0, 0.0, 0.0]
+    damp[a] = _p.non_negative(f"{name}.damping", damping, "N s/m")
+    return add(builder, name, body_i, point_i, body_j, point_j, stiffness_curves=tuple(curves), damping=damp,
+               free_offset=free_offset, frame=frame, axes=axes, ground=ground)

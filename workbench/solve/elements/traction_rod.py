@@ -21,14 +21,20 @@ Outputs: ``force_N`` (F, > 0 tension), ``extension_m`` (u).
 
 from __future__ import annotations
 
+from ... import params as _p
 from .._jit import hot
 from ..curves import curve_energy, curve_value
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import apply_line_force, attach, line_geometry
-from ..layout import ACTIVE, L0, OUT, TR_C, TR_CCURVE, TR_K, TR_KCURVE
+from ..layout import ACTIVE, L0, OUT
 
+INTS = int_columns(k_curve=1, c_curve=1)    # force vs extension, force vs extension rate; -1 none
+FLOATS = float_columns(k=1, c=1)            # axial stiffness [N/m], damping [N s/m]
+TR_KCURVE, TR_CCURVE = INTS["k_curve"], INTS["c_curve"]
+TR_K, TR_C = FLOATS["k"], FLOATS["c"]
 OUTPUTS = ("force_N", "extension_m")
-N_STATES = 0
-PARAMETERS = {"k": TR_K, "c": TR_C, "free_length": L0}
+TYPE = ElementType("traction_rod", "tr", __name__, INTS, FLOATS, OUTPUTS,
+                   parameters={"k": TR_K, "c": TR_C, "free_length": L0})
 
 
 @hot
@@ -65,3 +71,31 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         eout[o + 1] = u
         work += apply_line_force(it, e, kin, geo, f, nx, ny, nz)
     return energy, diss, work
+
+
+def add(builder, name, body_i, point_i, body_j, point_j, *, stiffness=0.0, damping=0.0, stiffness_curve=None,
+        damping_curve=None, free_length=None, ground="fixed") -> str:
+    """Add an axial spring-damper on the line between two points.
+
+    Parameters
+    ----------
+    stiffness : float
+        Axial stiffness [N/m], >= 0.
+    damping : float
+        Axial damping [N s/m], >= 0.
+    stiffness_curve, damping_curve : curve id or None
+        Force vs extension [N vs m] and force vs extension rate [N vs m/s] (added).
+    free_length : float or None
+        Unstretched length [m], >= 0; None: the initial distance.
+    """
+    row = builder.new_row(TYPE, name, body_i, point_i, body_j, point_j, ground=ground)
+    row["k"] = _p.non_negative(f"{name}.stiffness", stiffness, "N/m")
+    row["c"] = _p.non_negative(f"{name}.damping", damping, "N s/m")
+    row["k_curve"] = builder.curve_ref(f"{name}.stiffness_curve", stiffness_curve)
+    row["c_curve"] = builder.damper_curve(f"{name}.damping_curve", damping_curve)
+    relax = ()
+    if free_length is None:
+        relax = ((L0, 1),)
+    else:
+        row["L0"] = (_p.non_negative(f"{name}.free_length", free_length, "m"), 0.0, 0.0)
+    return builder.append_row(row, relax=relax)

@@ -200,32 +200,81 @@ from __future__ import annotations
 
 import math
 
-from ...contact.creep import creep_forces_kernel, kalker_coefficients
+import numpy as np
+
+from ...contact import creep as _creep
 from ...contact import geometry as _geometry
+from ...contact.creep import creep_forces_kernel, kalker_coefficients
 from ...contact.geometry import (CP_ANGLE, CP_CURV_RAIL_LAT, CP_CURV_RAIL_LONG, CP_CURV_WHEEL_LAT,
                                  CP_CURV_WHEEL_LONG, CP_GAP, CP_RADIUS, CP_VALID, CP_Y, CP_Z, WH_STATUS,
                                  WHEEL_DERAILED_FIELD_SIDE, interp_contact_2d, interp_wheel_2d)
-from ...contact.hertz import hertz_normal_contact
+from ...contact.geometry import ContactTable2D
+from ...contact.hertz import ContactMaterial, hertz_normal_contact
+from ... import params as _p
+from .. import checks
 from .._jit import hot
+from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import add_force, add_moment
-from ..layout import (ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_TC, K_TS, K_TSD, K_TT, K_TW, K_VEL, OUT,
-                      WR_BMIN, WR_BT, WR_CN, WR_DPHI, WR_DY, WR_ESTAR, WR_G, WR_KA, WR_KS, WR_MODEL, WR_MU, WR_NU,
-                      WR_NX, WR_NY, WR_PHI0, WR_NF, WR_NW, WR_R0, WR_RAIL_BODY, WR_TABLE, WR_VMIN, WR_Y0)
-from ..layout import WR_RAIL_OFF
+from ..layout import ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_TC, K_TS, K_TSD, K_TT, K_TW, K_VEL, OUT
+
+# creep model code (contact.creep.MODEL_CODES); index of the contact table in wr_contact / wr_wheel; FASTSIM
+# elements per strip and strips; rail_body 1: the rails move with body i (track piece), 0: track frame at s
+INTS = int_columns(model=1, table=1, nx=1, ny=1, rail_body=1)
+FLOATS = float_columns(
+    r0=1,            # nominal rolling radius r0 [m] (table height z = axle height - r0)
+    mu=2,            # friction coefficient left, right [-]
+    E_star=1,        # contact modulus E* [Pa]
+    G=1,             # combined shear modulus G [Pa]
+    nu=1,            # combined Poisson ratio [-]
+    c_n=1,           # Hertz normal damping c_n [N s/m^1.5]
+    B_min=1,         # lower bound of the lateral relative curvature B [1/m]
+    v_min=1,         # floor of the rolling speed in the creepages [m/s]
+    k_A=1,           # Polach k_A [-]
+    k_S=1,           # Polach k_S [-]
+    y0=1, dy=1,      # table shift start and step [m]
+    phi0=1, dphi=1,  # table roll start and step [rad]
+    b_t=1,           # lateral distance of the nominal tread point from the wheelset centre [m]
+    rail_off=2,      # rail removed, left, right [-]: contact scaled by (1 - value); 0 intact (events)
+)
+WR_MODEL, WR_TABLE, WR_NX, WR_NY, WR_RAIL_BODY = (INTS[n] for n in ("model", "table", "nx", "ny", "rail_body"))
+(WR_R0, WR_MU, WR_ESTAR, WR_G, WR_NU, WR_CN, WR_BMIN, WR_VMIN, WR_KA, WR_KS, WR_Y0, WR_DY, WR_PHI0, WR_DPHI, WR_BT,
+ WR_RAIL_OFF) = (FLOATS[n] for n in ("r0", "mu", "E_star", "G", "nu", "c_n", "B_min", "v_min", "k_A", "k_S", "y0",
+                                     "dy", "phi0", "dphi", "b_t", "rail_off"))
+WR_NF, WR_NW = _geometry.NF, _geometry.NW   # fields per contact point and per wheel of a table look-up
 
 WHEEL_OUTPUTS = ("Y_N", "Q_N", "X_N", "contact_angle_rad", "creepage_x", "creepage_y", "spin_1_per_m", "rise_m",
                  "derailed")
 N_WHEEL_OUT = len(WHEEL_OUTPUTS)
 WHEELSET_OUTPUTS = ("lateral_m", "vertical_m", "roll_rad", "yaw_rad", "s_m", "table_clamped")
 OUTPUTS = WHEELSET_OUTPUTS + tuple(f"{side}_{o}" for side in ("left", "right") for o in WHEEL_OUTPUTS)
-N_STATES = 0
-PARAMETERS = {"mu_left": WR_MU, "mu_right": WR_MU + 1, "normal_damping": WR_CN}
-# a rail removed (high rail failure, workbench.failures): that rail's whole contact force, elastic energy and
-# dissipation are scaled by (1 - rail_removed_<side>); 0 (the build default) is the intact rail, 1 no rail
-PARAMETERS.update({"rail_removed_left": WR_RAIL_OFF, "rail_removed_right": WR_RAIL_OFF + 1})
 N_WS_OUT = len(WHEELSET_OUTPUTS)
-# the scratch of one look-up (layout.Work.wr_cp / wr_wh) has the geometry's field counts
-assert (WR_NF, WR_NW) == (_geometry.NF, _geometry.NW)
+
+
+def _system_arrays(store, rows, slot) -> dict:
+    """Stacked contact and wheel tables of the System's wheel-rail elements (a 2 x 2 dummy when there are none)."""
+    tables = store.get("tables", [])
+    if not tables:
+        return {"wr_contact": np.zeros((1, 2, 2, 2, 3, WR_NF)), "wr_wheel": np.zeros((1, 2, 2, 2, WR_NW))}
+    return {"wr_contact": np.ascontiguousarray(np.stack([t.contact for t in tables])),
+            "wr_wheel": np.ascontiguousarray(np.stack([t.wheel for t in tables]))}
+
+
+def _work_arrays(S) -> dict:
+    return {"wr_cp": np.zeros((2, 3, WR_NF)), "wr_wh": np.zeros((2, WR_NW))}
+
+
+TYPE = ElementType(
+    "wheel_rail", "wr", __name__, INTS, FLOATS, OUTPUTS,
+    # a rail removed (high rail failure, workbench.failures): that rail's whole contact force, elastic energy and
+    # dissipation are scaled by (1 - rail_removed_<side>); 0 (the build default) is the intact rail, 1 no rail
+    parameters={"mu_left": WR_MU, "mu_right": WR_MU + 1, "normal_damping": WR_CN,
+                "rail_removed_left": WR_RAIL_OFF, "rail_removed_right": WR_RAIL_OFF + 1},
+    evaluate_args=("S.wr_contact", "S.wr_wheel", "W.wr_cp", "W.wr_wh"),
+    system_arrays=(("wr_contact", "np.ndarray", "(n_tables, ny, nphi, 2, 3, NF) stacked ContactTable2D.contact (a dummy if none)"),
+                   ("wr_wheel", "np.ndarray", "(n_tables, ny, nphi, 2, NW) stacked ContactTable2D.wheel")),
+    work_arrays=(("wr_cp", "np.ndarray", "(2, 3, NF) one contact-table look-up (wheel_rail)"),
+                 ("wr_wh", "np.ndarray", "(2, NW) one wheel-table look-up (wheel_rail)")),
+    make_system_arrays=_system_arrays, make_work_arrays=_work_arrays, projects_body_j=True)
 
 
 @hot
@@ -498,3 +547,89 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, contact, wh
             eout[ow + 5] = yb_best
             eout[ow + 6] = sp_best
     return energy, diss, support
+
+
+def add(builder, name, wheelset_body, track_body_or_ground, contact_table, wheel_radius, material, friction_left,
+        friction_right, creep_model="polach", *, normal_damping, min_speed, min_relative_curvature=1.0,
+        polach_params=None, fastsim_params=None) -> str:
+    """Add the wheel-rail contact of one wheelset on its two rails.
+
+    Parameters
+    ----------
+    name : str
+        Unique element name; channels ``<name>_left_Y_N``, ``<name>_lateral_m``, ...
+    wheelset_body : str
+        The wheelset (its body y axis is the axle).
+    track_body_or_ground : str
+        ``"ground"``: rigid rails along the alignment (track frame at the
+        wheelset's projected s, cant included); a body: a track piece whose
+        frame carries the rails (placed at the centreline, track-frame axes).
+    contact_table : workbench.contact.geometry.ContactTable2D
+        Contact geometry over (shift, roll) for this wheel/rail pair; the
+        same table object may serve several wheelsets (all tables of one
+        System must share the grid shape).
+    wheel_radius : float
+        Nominal rolling radius r0 [m] the table was built for (axle centre height at z = 0).
+    material : workbench.contact.hertz.ContactMaterial
+        E*, G, nu of the contact.
+    friction_left, friction_right : float
+        Friction coefficients [-], >= 0 (event parameters ``mu_left``, ``mu_right``).
+    creep_model : str
+        One of ``workbench.contact.creep.MODELS`` (default ``"polach"``).
+    normal_damping : float
+        Hertz damping c_n [N s/m^1.5], >= 0 (event parameter ``normal_damping``).
+    min_speed : float
+        Floor of the rolling speed in the creepages [m/s], > 0.
+    min_relative_curvature : float
+        Lower bound of B [1/m] at (nearly) conformal points, > 0 (as ``contact.steady``).
+    polach_params, fastsim_params : PolachParameters, FastsimParameters, optional
+        Creep-model parameters (defaults: the creep module's).
+    """
+    if not isinstance(contact_table, ContactTable2D):
+        raise _p.ParameterError(f"{name}.contact_table", type(contact_table).__name__,
+                                "a ContactTable2D (workbench.contact.geometry.build_contact_table_2d)")
+    if not isinstance(material, ContactMaterial):
+        raise _p.ParameterError(f"{name}.material", type(material).__name__, "a ContactMaterial")
+    _p.choice(f"{name}.creep_model", creep_model, _creep.MODELS)
+    polach_params = _creep.PolachParameters() if polach_params is None else polach_params
+    fastsim_params = _creep.FastsimParameters() if fastsim_params is None else fastsim_params
+    track = builder.body_ref(f"{name}.track_body_or_ground", track_body_or_ground)
+    row = builder.new_row(TYPE, name, track, (0, 0, 0), wheelset_body, (0, 0, 0))
+    if row.body_j == checks.GROUND:
+        raise _p.ParameterError(f"{name}.wheelset_body", wheelset_body, "a body (not the ground)")
+    tables = builder.type_store(TYPE).setdefault("tables", [])   # ContactTable2D objects (identity-shared)
+    shape = contact_table.contact.shape
+    if tables and tables[0].contact.shape != shape:
+        raise _p.ParameterError(f"{name}.contact_table", shape, "the grid shape of the System's first table "
+                                f"{tables[0].contact.shape}")
+    tab = next((k for k, t in enumerate(tables) if t is contact_table), None)
+    if tab is None:
+        tables.append(contact_table)
+        tab = len(tables) - 1
+    row["model"] = _creep.MODEL_CODES[creep_model]
+    row["table"] = tab
+    row["nx"] = fastsim_params.nx
+    row["ny"] = fastsim_params.ny
+    row["rail_body"] = 0 if row.body_i == checks.GROUND else 1
+    row["r0"] = _p.positive(f"{name}.wheel_radius", wheel_radius, "m")
+    row["mu"] = (_p.non_negative(f"{name}.friction_left", friction_left),
+                 _p.non_negative(f"{name}.friction_right", friction_right))
+    row["E_star"] = material.E_star
+    row["G"] = material.G
+    row["nu"] = material.nu
+    row["c_n"] = _p.non_negative(f"{name}.normal_damping", normal_damping, "N s/m^1.5")
+    row["B_min"] = _p.positive(f"{name}.min_relative_curvature", min_relative_curvature, "1/m")
+    row["v_min"] = _p.positive(f"{name}.min_speed", min_speed, "m/s")
+    row["k_A"] = polach_params.k_A
+    row["k_S"] = polach_params.k_S
+    sh, rl = contact_table.shift, contact_table.roll
+    row["y0"], row["dy"] = float(sh[0]), float(sh[1] - sh[0])
+    row["phi0"], row["dphi"] = float(rl[0]), float(rl[1] - rl[0])
+    # nominal tread point: the left wheel's smallest-gap point of the centred, unrolled wheelset
+    c = contact_table.lookup(0.0, 0.0)["contact"][0]
+    valid = [k for k in range(c.shape[0]) if c[k, CP_VALID] > 0.0]
+    if not valid:
+        raise _p.ParameterError(f"{name}.contact_table", "no contact at shift 0, roll 0",
+                                "a table with the centred wheelset on its rails")
+    row["b_t"] = abs(float(c[min(valid, key=lambda k: c[k, CP_GAP]), CP_Y]))
+    return builder.append_row(row)
