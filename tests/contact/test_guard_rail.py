@@ -338,8 +338,8 @@ def test_parameter_file_values_and_sources():
     assert (GR.clearance, GR.height, GR.support_stiffness, GR.friction) == pytest.approx((0.010, 0.015, 250e6, 0.3))
     keys = dict(GP.sources)
     assert len(keys) == 15 and all(v.strip() for v in keys.values())
-    assert "assumed" in GP.source("guard_rail.head_radius")
-    assert GP.source("guard_rail.support_stiffness").startswith("overturning paper")
+    assert "assumed" in GP.source("guard_rail.head_radius").text
+    assert GP.source("guard_rail.support_stiffness").text.startswith("overturning paper")
     assert "overturning_guard_rail" not in ob.available_obstacle_parameters()   # not a full obstacle set
 
 

@@ -91,7 +91,7 @@ def test_kth_parameter_set_carries_the_paper_sleeper_values():
     p = load_track_parameters("x2000_guidance")
     # KTH paper: spacing 0.65 m (sec. 3.3.1), top 182 mm below top of rail (sec. 3.1), length 2.53 m (sec. 3.4.3)
     assert (p.sleeper.spacing, p.sleeper.top_below_rail_top, p.sleeper.length) == (0.65, 0.182, 2.53)
-    assert "KTH paper" in p.source("sleeper.spacing")
+    assert "KTH paper" in p.source("sleeper.spacing").text
     st = p.structure(0.0, 20.0, shift=subcase_shift("III"))
     assert st.positions[0] == pytest.approx(0.325, abs=1e-15)  # 2 x 0.65 / 4, round-off
 

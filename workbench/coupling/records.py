@@ -22,25 +22,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..ltd.curves import DraftGearCurve
-from ..params import ParameterError, Source, choice, finite, in_range, non_negative, positive
+from ..params import ParameterError, Source, Sourced, choice, finite, in_range, non_negative, positive
 from .characteristic import Characteristic, RestraintCurve
 from .static import static_equilibrium, tighten_screw
 
 
-class _Sourced:
-    """Provenance accessors shared by the records (``sources``: tuple of (parameter, Source))."""
-
-    def source(self, key: str) -> Source:
-        """Where parameter ``key`` comes from; KeyError listing the documented ones otherwise."""
-        for k, s in self.sources:
-            if k == key:
-                return s
-        raise KeyError(f"{type(self).__name__} {getattr(self, 'name', '')!r}: no source for {key!r}; "
-                       f"documented: {[k for k, _ in self.sources]}")
-
-    def assumed(self) -> dict:
-        """Parameters whose source is marked ``assumed``, with the reason."""
-        return {k: s.text for k, s in self.sources if s.assumed}
+_Sourced = Sourced  # the one provenance mixin of workbench.params
 
 
 # ---------------------------------------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Validation of physical parameters and their provenance.
+"""Validation of physical parameters.
 
 Every constructor of an element or law checks its input here, so that a bad
 value fails at once with an error naming the parameter, the value received and
@@ -8,7 +8,6 @@ what is allowed, instead of surfacing later as a NaN in a run.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from numbers import Real
 
 
@@ -21,7 +20,8 @@ class ParameterError(ValueError):
         super().__init__(f"parameter {name!r} = {value!r}{unit_txt} is not allowed: must be {allowed}")
 
 
-def _as_float(name: str, value, unit: str) -> float:
+def real(name: str, value, unit: str = "") -> float:
+    """Any real number as a float, infinities included (NaN and non-numbers are refused)."""
     if isinstance(value, bool) or not isinstance(value, Real):
         raise ParameterError(name, value, "a real number", unit)
     x = float(value)
@@ -30,9 +30,10 @@ def _as_float(name: str, value, unit: str) -> float:
     return x
 
 
+
 def finite(name: str, value, unit: str = "") -> float:
     """Any finite real number."""
-    x = _as_float(name, value, unit)
+    x = real(name, value, unit)
     if not math.isfinite(x):
         raise ParameterError(name, value, "finite", unit)
     return x
@@ -40,7 +41,7 @@ def finite(name: str, value, unit: str = "") -> float:
 
 def positive(name: str, value, unit: str = "") -> float:
     """A finite number > 0 (lengths, stiffnesses, masses)."""
-    x = _as_float(name, value, unit)
+    x = real(name, value, unit)
     if not (math.isfinite(x) and x > 0.0):
         raise ParameterError(name, value, "finite and > 0", unit)
     return x
@@ -48,7 +49,7 @@ def positive(name: str, value, unit: str = "") -> float:
 
 def non_negative(name: str, value, unit: str = "") -> float:
     """A finite number >= 0 (damping, clearances, friction coefficients)."""
-    x = _as_float(name, value, unit)
+    x = real(name, value, unit)
     if not (math.isfinite(x) and x >= 0.0):
         raise ParameterError(name, value, "finite and >= 0", unit)
     return x
@@ -57,7 +58,7 @@ def non_negative(name: str, value, unit: str = "") -> float:
 def in_range(name: str, value, low: float, high: float, *, low_open: bool = False,
              high_open: bool = False, unit: str = "") -> float:
     """A number in an interval, e.g. restitution in (0, 1]."""
-    x = _as_float(name, value, unit)
+    x = real(name, value, unit)
     ok_low = x > low if low_open else x >= low
     ok_high = x < high if high_open else x <= high
     if not (math.isfinite(x) and ok_low and ok_high):
@@ -71,37 +72,3 @@ def choice(name: str, value, allowed) -> object:
     if value not in allowed:
         raise ParameterError(name, value, "one of " + ", ".join(repr(a) for a in allowed))
     return value
-
-
-@dataclass(frozen=True)
-class Source:
-    """Where a parameter value comes from: a paper and table, a standard, a data sheet, or ``assumed``."""
-
-    text: str
-
-    def __post_init__(self):
-        if not self.text or not self.text.strip():
-            raise ParameterError("source", self.text, "a non-empty description of where the value comes from")
-
-    @property
-    def assumed(self) -> bool:
-        return self.text.strip().lower().startswith("assumed")
-
-
-class SourcedRecord:
-    """Mixin for a parameter set loaded from a data file with a source for every value.
-
-    The record needs ``name`` (str) and ``sources``: a tuple of ``('section.key', source text)``
-    pairs, one per value, as the data loaders build it.
-    """
-
-    def source(self, key: str) -> str:
-        """Source text of ``'section.key'``."""
-        table = dict(self.sources)
-        if key not in table:
-            raise KeyError(f"{key!r} is not in {self.name}; known: {sorted(table)}")
-        return table[key]
-
-    def assumed(self) -> list:
-        """Keys whose source is ``assumed`` (source text starting with 'assumed')."""
-        return [k for k, v in self.sources if Source(v).assumed]
