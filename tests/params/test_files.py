@@ -195,3 +195,10 @@ def test_data_path_finds_shipped_sets_by_name_and_lists_them_otherwise(tmp_path)
         data_path("vehicles", str(p), error=_ToyFileError)
     p.write_text("")
     assert data_path("vehicles", p) == p
+
+
+def test_a_misspelt_key_is_reported_as_missing_with_the_unknown_keys_named(tmp_path):
+    # mass given as mas: the missing key is what breaks the record, the unknown one says why
+    err = _message(tmp_path, "mass = {", "mas = {")
+    assert re.search(r"\[body\] mass: missing \(required in \[body\]: mass\); not keys of \[body\]: \['mas'\]",
+                     str(err)), str(err)

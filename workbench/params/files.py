@@ -510,19 +510,19 @@ class Table(_Node):
         if not isinstance(raw, dict):
             ctx.fail(parts, "expected a table", table=True, value=raw)
         here = _section_name(parts) if parts else "the file"
-        if self.extra == "error":
-            unknown = [k for k in raw if k not in self._known()]
-            if unknown:
-                what = f"a key of {here}" + (f" (a {self.record})" if self.record else "")
-                ctx.fail(parts + (unknown[0],), f"not {what}", allowed=", ".join(sorted(self._known())))
+        unknown = [k for k in raw if k not in self._known()] if self.extra == "error" else []
         for name, node in self.fields.items():
             if name in raw or not node.required:
                 continue
-            required = [k for k, n in self.fields.items() if n.required]
+            problem = f"(required in {here}: {', '.join(k for k, n in self.fields.items() if n.required)})"
+            if unknown:  # most often the missing key is there, misspelt
+                problem += f"; not keys of {here}: {unknown}"
             if isinstance(node, (Table, TableOf, ArrayOf)):
-                ctx.fail(parts, f"missing section [{_dotted(parts + (name,))}] (required in {here}: "
-                                f"{', '.join(required)})", table=True)
-            ctx.fail(parts + (name,), f"missing (required in {here}: {', '.join(required)})")
+                ctx.fail(parts, f"missing section [{_dotted(parts + (name,))}] {problem}", table=True)
+            ctx.fail(parts + (name,), f"missing {problem}")
+        if unknown:
+            what = f"a key of {here}" + (f" (a {self.record})" if self.record else "")
+            ctx.fail(parts + (unknown[0],), f"not {what}", allowed=", ".join(sorted(self._known())))
         out = {}
         for name in raw:
             node = self.fields.get(name)
