@@ -6,7 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from workbench.params import ParameterError
+from workbench.params import ParameterError, data_path
 from workbench.track import (
     MovingTrackPiece,
     TrackParameterFileError,
@@ -15,7 +15,7 @@ from workbench.track import (
     local_rail_support,
     rail_influence_length,
 )
-from workbench.track.flexible import DATA_DIR, C_Y, K_Y, K_Z
+from workbench.track.flexible import C_Y, K_Y, K_Z
 from workbench.track.structure import LEFT, RIGHT
 
 # failed-fasteners paper, Table 4: minimum lateral track stiffness [kN/mm] vs consecutive failed fasteners
@@ -116,7 +116,7 @@ def test_ground_roll_stiffness_is_two_springs_at_their_lever_arm():
 
 
 def _write(tmp_path, text):
-    base = (DATA_DIR / "standard_ballasted.toml").read_text()
+    base = data_path("track", "standard_ballasted").read_text()
     p = tmp_path / "broken.toml"
     p.write_text(text(base))
     return p
@@ -128,7 +128,8 @@ def _write(tmp_path, text):
     (lambda t: t.replace('unit = "kN s/m", source = "Zhai', 'unit = "kNs/m", source = "Zhai'),
      r"broken\.toml.*\[fastener\] vertical_damping: unit 'kNs/m' is not known"),
     (lambda t: t.replace("[track_piece]", "[track_piece]\nbogie_mass = { value = 1, unit = \"kg\", source = \"x\" }"),
-     r"broken\.toml.*\[track_piece\] bogie_mass is not a parameter of MovingTrackPiece"),
+     r"broken\.toml.*\[track_piece\] bogie_mass: not a key of \[track_piece\] \(a MovingTrackPiece\); allowed: "
+     r"block_mass"),
     (lambda t: t.replace("[rails]", "[rail]"), r"broken\.toml.*missing section \[rails\]"),
     (lambda t: t.replace('value = 1435, unit = "mm"', 'value = 1435'), r"broken\.toml.*gauge: numeric value 1435"),
 ])

@@ -29,9 +29,7 @@ bending="vertical")``); then v is the vertical displacement.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sps
@@ -44,12 +42,20 @@ DOFS_PER_NODE = 3
 COMPONENTS = {"v": 0, "theta": 1, "phi": 2}
 BENDINGS = ("lateral", "vertical")
 MOTIONS = ("all", "bending", "torsion")
-DATA_DIR = Path(__file__).resolve().parents[2] / "data"
-RAIL_DIR = DATA_DIR / "rails"
 
-# units each rail TOML value must carry (the file is in SI; nothing is converted)
-_RAIL_UNITS = {"E": "Pa", "G": "Pa", "rho": "kg/m^3", "A": "m^2", "I_lateral": "m^4", "I_vertical": "m^4",
-               "J": "m^4"}
+
+class RailFileError(_p.DataFileError):
+    """A rail section file of ``data/rails`` that cannot be used (names the file and the entry)."""
+
+    what = "rail section file"
+    noun = "rail section"
+
+
+# each rail value with its quantity; the file is in SI, so only the SI unit is allowed and nothing is converted.
+# Entries may carry a `status`; other sections of the file (J_alternative, mass_per_length) are not read.
+_RAIL_SCHEMA = _p.Table({key: _p.Value(q, units=(_p.SI_UNIT[q],), also=("status",)) for key, q in (
+    ("E", "pressure"), ("G", "pressure"), ("rho", "density"), ("A", "area"), ("I_lateral", "second moment of area"),
+    ("I_vertical", "second moment of area"), ("J", "second moment of area"))}, extra="ignore")
 
 
 @dataclass(frozen=True)
@@ -703,7 +709,7 @@ def beam_on_discrete_supports(section: BeamSection, length: float, spacing: floa
 
 def rail_names() -> list[str]:
     """Rail profiles with a section file in ``data/rails/``, sorted."""
-    return sorted(p.stem for p in RAIL_DIR.glob("*.toml"))
+    return _p.available("rails")
 
 
 def load_rail_section(name: str = "60E1", bending: str = "lateral") -> BeamSection:
@@ -732,20 +738,10 @@ def load_rail_section(name: str = "60E1", bending: str = "lateral") -> BeamSecti
     _p.choice("bending", bending, BENDINGS)
     known = rail_names()
     if name not in known:
-        raise _p.ParameterError("name", name, f"a rail with a file in {RAIL_DIR}: one of {', '.join(known)}")
-    path = RAIL_DIR / f"{name}.toml"
-    with open(path, "rb") as fh:
-        table = tomllib.load(fh)
-    values = {}
-    for key, unit in _RAIL_UNITS.items():
-        entry = table.get(key)
-        if not isinstance(entry, dict) or "value" not in entry:
-            raise ValueError(f"{path}: missing [{key}] with value, unit and source")
-        if entry.get("unit") != unit:
-            raise ValueError(f"{path}: [{key}] unit is {entry.get('unit')!r}, expected {unit!r} (the file is in SI)")
-        if not str(entry.get("source", "")).strip():
-            raise ValueError(f"{path}: [{key}] has no source")
-        values[key] = float(entry["value"])
+        raise _p.ParameterError("name", name, f"a rail with a file in {_p.data_path('rails')}: one of "
+                                              f"{', '.join(known)}")
+    values, _ = _p.read_sourced_toml(_p.data_path("rails", name, error=RailFileError), _RAIL_SCHEMA,
+                                     error=RailFileError)
     I = values["I_lateral"] if bending == "lateral" else values["I_vertical"]
     return BeamSection(E=values["E"], G=values["G"], A=values["A"], I=I, J=values["J"], rho=values["rho"],
                        I_p=values["I_lateral"] + values["I_vertical"],

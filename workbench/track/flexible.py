@@ -36,9 +36,7 @@ source); :func:`load_track_parameters` reads them.
 from __future__ import annotations
 
 import math
-import tomllib
-from dataclasses import dataclass, field, fields
-from pathlib import Path
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
@@ -46,9 +44,6 @@ import numpy as np
 from .. import params as _p
 from .alignment import RailSetup
 from .structure import FastenerProperties, SleeperGeometry, TrackStructure, sleeper_window
-
-#: the repository's data/track folder
-DATA_DIR = Path(__file__).resolve().parents[2] / "data" / "track"
 
 # indices of MovingTrackPiece.as_array()
 (P_K_YRT, P_C_YRT, P_K_ZRT, P_C_ZRT, P_M_T, P_J_T, P_K_YTT, P_C_YTT, P_K_ZTT, P_C_ZTT, P_D_ZTT, P_M_R,
@@ -256,15 +251,11 @@ def _local_many(piece, structure_tables, s, out):
 # parameter sets from TOML
 # ----------------------------------------------------------------------------
 
-#: units a parameter file may use, with their factor to SI
-UNIT_FACTORS = {
-    "m": 1.0, "mm": 1e-3, "N/m": 1.0, "kN/mm": 1e6, "MN/m": 1e6, "N s/m": 1.0, "kN s/m": 1e3,
-    "kg": 1.0, "t": 1e3, "kg m^2": 1.0, "-": 1.0,
-}
-
-
-class TrackParameterFileError(ValueError):
+class TrackParameterFileError(_p.DataFileError):
     """A track parameter file that cannot be used: names the file and the entry."""
+
+    what = "track parameter file"
+    noun = "track parameter set"
 
 
 @dataclass(frozen=True)
@@ -304,40 +295,31 @@ class TrackParameters(_p.SourcedRecord):
                                                   f"shift {shift:g} m")
 
 
-_SECTIONS = {"rails": RailSetup, "sleeper": SleeperGeometry, "fastener": FastenerProperties,
-             "track_piece": MovingTrackPiece}
+_STIFFNESS, _DAMPING, _LENGTH, _FACTOR = "stiffness", "damping", "length", "dimensionless"
+_SECTIONS = {
+    "rails": _p.record_table(RailSetup, {"gauge": _LENGTH, "inclination": _FACTOR, "rail_centre_distance": _LENGTH},
+                             text=("inclination",)),
+    "sleeper": _p.record_table(SleeperGeometry, {k: _LENGTH for k in ("spacing", "length", "width",
+                                                                      "top_below_rail_top")}),
+    "fastener": _p.record_table(FastenerProperties, {
+        "lateral_stiffness": _STIFFNESS, "vertical_stiffness": _STIFFNESS, "lateral_damping": _DAMPING,
+        "vertical_damping": _DAMPING, "failed_lateral_factor": _FACTOR, "failed_vertical_factor": _FACTOR}),
+    "track_piece": _p.record_table(MovingTrackPiece, {
+        "rail_lateral_stiffness": _STIFFNESS, "rail_lateral_damping": _DAMPING, "rail_vertical_stiffness": _STIFFNESS,
+        "rail_vertical_damping": _DAMPING, "block_mass": "mass", "block_roll_inertia": "inertia",
+        "ground_lateral_stiffness": _STIFFNESS, "ground_lateral_damping": _DAMPING,
+        "ground_vertical_stiffness": _STIFFNESS, "ground_vertical_damping": _DAMPING,
+        "ground_spring_half_distance": _LENGTH, "influence_length": _LENGTH, "rail_mass": "mass",
+        "window_half_width": _LENGTH}),
+}
+_RECORDS = {"rails": RailSetup, "sleeper": SleeperGeometry, "fastener": FastenerProperties,
+            "track_piece": MovingTrackPiece}
+_SCHEMA = _p.Table({"title": _p.Plain(str, required=False), **_SECTIONS})
 
 
 def available_track_parameters() -> list:
     """Names of the parameter sets in ``data/track/``."""
-    return sorted(p.stem for p in DATA_DIR.glob("*.toml"))
-
-
-def _entry(path: Path, section: str, key: str, entry):
-    where = f"track parameter file {str(path)!r}, [{section}] {key}"
-    if not isinstance(entry, dict) or "value" not in entry:
-        raise TrackParameterFileError(f"{where}: expected a table {{ value = ..., unit = ..., source = ... }}, "
-                                      f"got {entry!r}")
-    src = entry.get("source", "")
-    if not isinstance(src, str) or not src.strip():
-        raise TrackParameterFileError(f"{where}: missing 'source' (a paper and table, a standard, a data sheet, "
-                                      f"or 'assumed: <reason>')")
-    unknown = set(entry) - {"value", "unit", "source"}
-    if unknown:
-        raise TrackParameterFileError(f"{where}: unknown fields {sorted(unknown)}; allowed: value, unit, source")
-    value = entry["value"]
-    unit = entry.get("unit")
-    if isinstance(value, str):
-        if unit is not None:
-            raise TrackParameterFileError(f"{where}: a text value takes no unit (got unit {unit!r})")
-        return value, src
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TrackParameterFileError(f"{where}: value {value!r} is not a number or text")
-    if unit is None:
-        raise TrackParameterFileError(f"{where}: numeric value {value!r} needs a 'unit' (one of {list(UNIT_FACTORS)})")
-    if unit not in UNIT_FACTORS:
-        raise TrackParameterFileError(f"{where}: unit {unit!r} is not known; use one of {list(UNIT_FACTORS)}")
-    return float(value) * UNIT_FACTORS[unit], src
+    return _p.available("track")
 
 
 def load_track_parameters(name_or_path) -> TrackParameters:
@@ -345,7 +327,7 @@ def load_track_parameters(name_or_path) -> TrackParameters:
 
     Each value is a table ``{ value = ..., unit = "...", source = "..." }``
     (text values such as the inclination take no unit); units are converted
-    to SI with :data:`UNIT_FACTORS`. Sections: ``[rails]`` (RailSetup),
+    to SI with :data:`workbench.params.units.UNITS`. Sections: ``[rails]`` (RailSetup),
     ``[sleeper]`` (SleeperGeometry), ``[fastener]`` (FastenerProperties),
     ``[track_piece]`` (MovingTrackPiece); top-level ``title``.
 
@@ -357,34 +339,8 @@ def load_track_parameters(name_or_path) -> TrackParameters:
     ParameterError
         For a value outside its allowed range (names the parameter).
     """
-    p = Path(name_or_path)
-    if p.suffix != ".toml" and not p.exists():
-        p = DATA_DIR / f"{name_or_path}.toml"
-    if not p.exists():
-        raise TrackParameterFileError(f"track parameter file {str(p)!r} does not exist; built-in sets: "
-                                      f"{available_track_parameters()}")
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise TrackParameterFileError(f"track parameter file {str(p)!r} is not valid TOML: {exc}") from None
-    sources, built = [], {}
-    for section, cls in _SECTIONS.items():
-        if section not in doc or not isinstance(doc[section], dict):
-            raise TrackParameterFileError(f"track parameter file {str(p)!r}: missing section [{section}]")
-        allowed = {f.name for f in fields(cls) if f.init and not f.name.startswith("_")}
-        kwargs = {}
-        for key, entry in doc[section].items():
-            if key not in allowed:
-                raise TrackParameterFileError(f"track parameter file {str(p)!r}: [{section}] {key} is not a "
-                                              f"parameter of {cls.__name__}; allowed: {sorted(allowed)}")
-            kwargs[key], src = _entry(p, section, key, entry)
-            sources.append((f"{section}.{key}", src))
-        try:
-            built[section] = cls(**kwargs)
-        except TypeError as exc:
-            raise TrackParameterFileError(f"track parameter file {str(p)!r}: [{section}] {exc}") from None
-    extra = set(doc) - set(_SECTIONS) - {"title"}
-    if extra:
-        raise TrackParameterFileError(f"track parameter file {str(p)!r}: unknown sections {sorted(extra)}")
-    return TrackParameters(p.stem, str(doc.get("title", p.stem)), built["rails"], built["sleeper"],
-                           built["fastener"], built["track_piece"], tuple(sources), str(p))
+    p = _p.data_path("track", name_or_path, error=TrackParameterFileError)
+    values, sources = _p.read_sourced_toml(p, _SCHEMA, error=TrackParameterFileError)
+    built = {section: cls(**values[section]) for section, cls in _RECORDS.items()}
+    return TrackParameters(p.stem, str(values.get("title", p.stem)), built["rails"], built["sleeper"],
+                           built["fastener"], built["track_piece"], tuple(sources.items()), str(p))
