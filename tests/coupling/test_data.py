@@ -106,7 +106,7 @@ def test_bad_files_give_clear_errors(tmp_path):
         coupling.load(p)
     p = _write_variant(tmp_path, "etr500_screw_coupling.toml",
                        'stroke = { value = 110, unit = "mm", source = ', 'stroke = { value = 110, unit = "mm", nosource = ')
-    with pytest.raises(CouplingDataError, match=r"\[buffer\] stroke has no 'source'"):
+    with pytest.raises(CouplingDataError, match=r"etr500_screw_coupling\.toml', \[buffer\] stroke: missing 'source'"):
         coupling.load(p)
     p = _write_variant(tmp_path, "overturning_coupler.toml", 'unit = "N/m", source = "overturning paper sec. 2: longitudinal',
                        'unit = "lbf/in", source = "overturning paper sec. 2: longitudinal')

@@ -14,7 +14,7 @@ import pytest
 
 from workbench import coupling
 from workbench.config import quick_mode
-from workbench.params import ParameterError
+from workbench.params import ParameterError, data_path
 from workbench.solve import run
 from workbench.solve.run import evaluate
 from workbench.track import Alignment, Curve, Tangent
@@ -200,7 +200,7 @@ def test_a_screw_length_that_makes_the_cars_overlap_is_refused(tmp_path):
 
 
 def _coupling_file(tmp_path, replace_from, replace_to):
-    src = (coupling.data.COUPLER_DIR / "etr500_screw_coupling.toml").read_text()
+    src = data_path("couplers", "etr500_screw_coupling").read_text()
     assert replace_from in src
     p = tmp_path / "coupling.toml"
     p.write_text(src.replace(replace_from, replace_to))

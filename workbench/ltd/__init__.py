@@ -1,6 +1,6 @@
 """Longitudinal train dynamics: one longitudinal DOF per vehicle (freight paper, eqs. 2-5).
 
-    load_train / load_scenario      data/<study>/train.toml, scenario.toml -> Train, Scenario
+    load_train / load_scenario      data/<study>/train.toml, scenario.toml -> Train, BrakingCase
     Train.from_vehicles             make-up from VehicleType records and the coupling behind each
     DraftGearCurve, series          hysteresis curves of eq. (5); two gears in series as one pair
     simulate                        compiled ROS2 (or RK4) -> LtdResult (frame: time_s, speed_m_s, coupler_<i>_force_N)
@@ -12,12 +12,12 @@ Coupling i joins vehicles i and i + 1 (from the front, 1-based); its force is
 """
 
 from .curves import DraftGearCurve, SpeedCurve, series
-from .data import LtdDataError, Scenario, load_scenario, load_train
+from .data import BrakingCase, LtdDataError, load_scenario, load_train
 from .integrate import LtdResult, simulate, stable_time_step
 from .model import Controls, Coupling, CouplingType, DavisResistance, Route, Train, VehicleType
 
 __all__ = [
-    "DraftGearCurve", "SpeedCurve", "series", "LtdDataError", "Scenario", "load_scenario", "load_train",
+    "DraftGearCurve", "SpeedCurve", "series", "LtdDataError", "BrakingCase", "load_scenario", "load_train",
     "LtdResult", "simulate", "stable_time_step", "Controls", "Coupling", "CouplingType", "DavisResistance",
     "Route", "Train", "VehicleType",
 ]

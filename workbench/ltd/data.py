@@ -1,39 +1,82 @@
-"""Read train make-ups and braking scenarios from ``data/<study>/`` TOML files, with provenance.
+"""Read train make-ups and braking cases from ``data/<study>/`` TOML files, with provenance.
 
 Every scalar is ``{ value = ..., unit = "...", source = "..." }`` and every
-point list carries ``units = [x_unit, y_unit]`` and a ``source``; the loader
-converts to SI with :data:`UNIT_FACTORS` and refuses a value without a source.
+point list carries ``units = [x_unit, y_unit]`` and a ``source``; the one
+reader, :func:`workbench.params.read_sourced_toml`, converts to SI with
+:data:`workbench.params.units.UNITS` and refuses a value without a source.
 File layout: ``data/freight_3pack_braking/README.md``.
 """
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from ..params import ParameterError, Source
+from ..params import (DATA_ROOT, ArrayOf, DataFileError, ParameterError, Plain, Points, Source, Table, TableOf, Value,
+                      read_sourced_toml)
 from .curves import DraftGearCurve, SpeedCurve
 from .model import Controls, CouplingType, DavisResistance, Route, Train, VehicleType
 
-DATA_DIR = Path(__file__).resolve().parents[2] / "data"
-
-UNIT_FACTORS = {
-    "m": 1.0, "mm": 1e-3, "km": 1e3,
-    "kg": 1.0, "t": 1e3,
-    "N": 1.0, "kN": 1e3, "MN": 1e6,
-    "N/m": 1.0, "kN/mm": 1e6, "MN/m": 1e6,
-    "m/s": 1.0, "km/h": 1.0 / 3.6,
-    "s": 1.0, "-": 1.0, "%": 1e-2, "permille": 1e-3,
-    # specific resistances stay in their customary units (the Davis record keeps N/kN and km/h)
-    "N/kN": 1.0, "N/kN/(km/h)": 1.0, "N/kN/(km/h)^2": 1.0, "N/kN m": 1.0,
-}
+# kept while ltd/freight.py moves to workbench/studies (issue 13): new code calls workbench.params.data_path
+DATA_DIR = DATA_ROOT
 
 
-class LtdDataError(ValueError):
-    """A train or scenario file that cannot be used: names the file and the entry."""
+class LtdDataError(DataFileError):
+    """A train or braking-case file that cannot be used: names the file and the entry."""
+
+    what = "LTD data file"
+    noun = "LTD study"
+
+
+_DESCRIPTION = Plain(str, required=False)
+
+#: a draft gear: ``[draft_gears.<name>]`` of a train file, ``[draw_gear]`` of a centre-coupler file
+DRAFT_GEAR = Table({"description": _DESCRIPTION, "loading": Points("length", "force"),
+                    "unloading": Points("length", "force"), "switch_velocity": Value("velocity"),
+                    "stop_stiffness": Value("stiffness")}, record="DraftGearCurve")
+
+
+def draft_gear(name: str, values: dict) -> DraftGearCurve:
+    """The :class:`DraftGearCurve` of a table read with :data:`DRAFT_GEAR`."""
+    loading, unloading = values["loading"], values["unloading"]
+    return DraftGearCurve(name, loading.x, loading.y, unloading.x, unloading.y, values["switch_velocity"],
+                          values["stop_stiffness"], Source(loading.source))
+
+
+#: a coupling type: ``[couplings.<name>]`` of a train file
+COUPLING = Table({"description": _DESCRIPTION, "slack": Value("length")}, record="CouplingType")
+
+_TRAIN = Table({
+    "title": Plain(str, required=False),
+    "vehicle_types": TableOf(Table({
+        "description": _DESCRIPTION, "mass": Value("mass"), "length": Value("length"), "draft_gear": Plain(str),
+        "davis_a": Value("specific resistance"), "davis_b": Value("specific resistance per speed"),
+        "davis_c": Value("specific resistance per speed squared"), "traction": Plain(str, required=False),
+        "dynamic_brake": Plain(str, required=False), "air_brake": Plain(str, required=False)},
+        record="VehicleType")),
+    "draft_gears": TableOf(DRAFT_GEAR),
+    "couplings": TableOf(COUPLING),
+    "speed_curves": TableOf(Table({"description": _DESCRIPTION, "points": Points("velocity", "force")},
+                                  record="SpeedCurve"), required=False),
+    "make_up": Table({"coupling_between_units": Plain(str), "units": ArrayOf(Table({
+        "vehicles": Plain(list), "count": Plain(int, default=1), "coupling_inside": Plain(str, required=False),
+        "coupling_behind": Plain(str, required=False)}))}),
+})
+
+_TIME, _NOTCH = Value("time"), Value("dimensionless")
+_BRAKING_CASE = Table({
+    "title": Plain(str, required=False),
+    "train": Plain(str, default="train.toml"),
+    "initial": Table({"speed": Value("velocity"), "head_position": Value("length")}),
+    "dynamic_brake": Table({"notch": _NOTCH, "start_time": _TIME, "ramp_time": _TIME}),
+    "traction": Table({"notch": _NOTCH}),
+    "air_brake": Table({"notch": _NOTCH}),
+    "route": Table({"grade": Points("length", "dimensionless", units="grade_units", source="grade_source"),
+                    "curve_resistance_coefficient": Value("curve resistance coefficient"),
+                    "curves": ArrayOf(Table({k: Value("length") for k in ("start", "length", "radius", "transition")}),
+                                      required=False)}),
+    "run": Table({"duration": _TIME, "output_interval": _TIME, "force_bound": Value("force")}),
+})
 
 
 def _resolve(name_or_path, default_file: str) -> Path:
@@ -41,70 +84,14 @@ def _resolve(name_or_path, default_file: str) -> Path:
     if p.is_dir():
         p = p / default_file
     elif p.suffix != ".toml" and not p.exists():
-        p = DATA_DIR / str(name_or_path) / default_file
+        p = DATA_ROOT / str(name_or_path) / default_file
+        if not p.exists():
+            studies = sorted(d.name for d in DATA_ROOT.iterdir() if (d / default_file).is_file())
+            raise LtdDataError(f"unknown {LtdDataError.noun} {str(name_or_path)!r}: {str(p)!r} does not exist; "
+                               f"studies with a {default_file} in data/: {studies}", path=p)
     if not p.exists():
-        raise LtdDataError(f"file {str(p)!r} does not exist")
+        raise LtdDataError(f"{LtdDataError.what} {str(p)!r} does not exist", path=p)
     return p
-
-
-def _read(p: Path) -> dict:
-    try:
-        return tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise LtdDataError(f"{str(p)!r} is not valid TOML: {exc}") from None
-
-
-def _value(p: Path, where: str, entry) -> tuple[float, Source]:
-    if not isinstance(entry, dict) or "value" not in entry:
-        raise LtdDataError(f"{p.name}: {where} must be a table {{ value = ..., unit = \"...\", source = \"...\" }}")
-    src = entry.get("source")
-    if not src:
-        raise LtdDataError(f"{p.name}: {where} has no 'source'")
-    unit = entry.get("unit")
-    if unit not in UNIT_FACTORS:
-        raise LtdDataError(f"{p.name}: {where} unit {unit!r} is not known; use one of {list(UNIT_FACTORS)}")
-    value = entry["value"]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise LtdDataError(f"{p.name}: {where} value {value!r} is not a number")
-    return float(value) * UNIT_FACTORS[unit], Source(src)
-
-
-def _point_list(p: Path, where: str, points, units) -> tuple[np.ndarray, np.ndarray]:
-    if not isinstance(units, list) or len(units) != 2 or any(u not in UNIT_FACTORS for u in units):
-        raise LtdDataError(f"{p.name}: {where} needs units = [x_unit, y_unit] from {list(UNIT_FACTORS)}, got {units!r}")
-    try:
-        arr = np.asarray(points, dtype=float)
-    except (TypeError, ValueError):
-        raise LtdDataError(f"{p.name}: {where} must be a list of [x, y] pairs") from None
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise LtdDataError(f"{p.name}: {where} must be a list of [x, y] pairs")
-    return arr[:, 0] * UNIT_FACTORS[units[0]], arr[:, 1] * UNIT_FACTORS[units[1]]
-
-
-def _section(p: Path, doc: dict, key: str) -> dict:
-    sec = doc.get(key)
-    if not isinstance(sec, dict) or not sec:
-        raise LtdDataError(f"{p.name}: missing section [{key}]")
-    return sec
-
-
-def _draft_gear(p: Path, name: str, sec: dict) -> DraftGearCurve:
-    where = f"[draft_gears.{name}]"
-    if "source" not in sec:
-        raise LtdDataError(f"{p.name}: {where} has no 'source' for its curves")
-    xl, fl = _point_list(p, f"{where} loading", sec.get("loading"), sec.get("units"))
-    xu, fu = _point_list(p, f"{where} unloading", sec.get("unloading"), sec.get("units"))
-    ev, _ = _value(p, f"{where} switch_velocity", sec.get("switch_velocity"))
-    k, _ = _value(p, f"{where} stop_stiffness", sec.get("stop_stiffness"))
-    return DraftGearCurve(name, xl, fl, xu, fu, ev, k, Source(sec["source"]))
-
-
-def _speed_curve(p: Path, name: str, sec: dict) -> SpeedCurve:
-    where = f"[speed_curves.{name}]"
-    if "source" not in sec:
-        raise LtdDataError(f"{p.name}: {where} has no 'source'")
-    v, f = _point_list(p, f"{where} points", sec.get("points"), sec.get("units"))
-    return SpeedCurve(name, v, f, Source(sec["source"]))
 
 
 def _ref(p: Path, where: str, key, table: dict, what: str):
@@ -134,40 +121,32 @@ def load_train(name_or_path="freight_3pack_braking") -> Train:
         (e.g. a draft-gear curve that is not monotonic, a negative stroke).
     """
     p = _resolve(name_or_path, "train.toml")
-    doc = _read(p)
-    gears = {k: _draft_gear(p, k, v) for k, v in _section(p, doc, "draft_gears").items()}
-    curves = {k: _speed_curve(p, k, v) for k, v in doc.get("speed_curves", {}).items()}
-    couplings = {}
-    for k, v in _section(p, doc, "couplings").items():
-        slack, src = _value(p, f"[couplings.{k}] slack", v.get("slack"))
-        couplings[k] = CouplingType(k, slack, src)
+    doc, src = read_sourced_toml(p, _TRAIN, error=LtdDataError)
+    gears = {k: draft_gear(k, v) for k, v in doc["draft_gears"].items()}
+    curves = {k: SpeedCurve(k, v["points"].x, v["points"].y, Source(v["points"].source))
+              for k, v in doc["speed_curves"].items()}
+    couplings = {k: CouplingType(k, v["slack"], Source(src[f"couplings.{k}.slack"]))
+                 for k, v in doc["couplings"].items()}
     types = {}
-    for k, v in _section(p, doc, "vehicle_types").items():
+    for k, v in doc["vehicle_types"].items():
         where = f"vehicle_types.{k}"
-        mass, ms = _value(p, f"[{where}] mass", v.get("mass"))
-        length, ls = _value(p, f"[{where}] length", v.get("length"))
-        coeffs = [_value(p, f"[{where}] davis_{c}", v.get(f"davis_{c}")) for c in "abc"]
-        resistance = DavisResistance(coeffs[0][0], coeffs[1][0], coeffs[2][0], coeffs[0][1])
-        gear = _ref(p, f"{where}.draft_gear", v.get("draft_gear"), gears, "draft gears")
-        opt = {}
-        for role in ("traction", "dynamic_brake", "air_brake"):
-            if role in v:
-                opt[role] = _ref(p, f"{where}.{role}", v[role], curves, "speed curves")
-        types[k] = VehicleType(k, mass, length, gear, resistance, sources=(("mass", ms), ("length", ls)), **opt)
-    make_up = _section(p, doc, "make_up")
-    between = _ref(p, "make_up.coupling_between_units", make_up.get("coupling_between_units"), couplings, "couplings")
-    units = make_up.get("units")
-    if not isinstance(units, list) or not units:
-        raise LtdDataError(f"{p.name}: [make_up] needs a list of [[make_up.units]]")
+        resistance = DavisResistance(v["davis_a"], v["davis_b"], v["davis_c"], Source(src[f"{where}.davis_a"]))
+        gear = _ref(p, f"{where}.draft_gear", v["draft_gear"], gears, "draft gears")
+        opt = {role: _ref(p, f"{where}.{role}", v[role], curves, "speed curves")
+               for role in ("traction", "dynamic_brake", "air_brake") if role in v}
+        types[k] = VehicleType(k, v["mass"], v["length"], gear, resistance, sources=(
+            ("mass", Source(src[f"{where}.mass"])), ("length", Source(src[f"{where}.length"]))), **opt)
+    make_up = doc["make_up"]
+    between = _ref(p, "make_up.coupling_between_units", make_up["coupling_between_units"], couplings, "couplings")
     vehicles, kinds = [], []
-    for u, unit in enumerate(units):
-        names = unit.get("vehicles")
-        if not isinstance(names, list) or not names:
+    for u, unit in enumerate(make_up["units"]):
+        names = unit["vehicles"]
+        if not names:
             raise ParameterError(f"make_up.units[{u}].vehicles", names, "a non-empty list of vehicle type names")
         members = [_ref(p, f"make_up.units[{u}].vehicles[{k}]", nm, types, "vehicle types")
                    for k, nm in enumerate(names)]
-        count = unit.get("count", 1)
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        count = unit["count"]
+        if count < 1:
             raise ParameterError(f"make_up.units[{u}].count", count, "a whole number >= 1")
         inside = between
         if len(members) > 1:
@@ -182,7 +161,7 @@ def load_train(name_or_path="freight_3pack_braking") -> Train:
 
 
 @dataclass(frozen=True)
-class Scenario:
+class BrakingCase:
     """A braking run: train, route, controls and run settings, with provenance.
 
     Attributes
@@ -214,7 +193,11 @@ class Scenario:
     title: str
 
 
-def load_scenario(name_or_path="freight_3pack_braking") -> Scenario:
+#: the former name of :class:`BrakingCase` (``workbench.studies.scenarios.Scenario`` is the study protocol)
+Scenario = BrakingCase
+
+
+def load_scenario(name_or_path="freight_3pack_braking") -> BrakingCase:
     """Read ``data/<name>/scenario.toml`` (or a path) and the train file it names.
 
     Raises
@@ -223,35 +206,25 @@ def load_scenario(name_or_path="freight_3pack_braking") -> Scenario:
         As :func:`load_train`.
     """
     p = _resolve(name_or_path, "scenario.toml")
-    doc = _read(p)
-    train = load_train(p.parent / str(doc.get("train", "train.toml")))
-    sources = []
-
-    def val(section, key):
-        x, s = _value(p, f"[{section}] {key}", _section(p, doc, section).get(key))
-        sources.append((f"{section}.{key}", s))
-        return x
-
-    v0, head = val("initial", "speed"), val("initial", "head_position")
-    db = Controls.ramp(val("dynamic_brake", "notch"), val("dynamic_brake", "start_time"), val("dynamic_brake", "ramp_time"))
-    te = Controls.ramp(val("traction", "notch"))
-    ab = Controls.ramp(val("air_brake", "notch"))
-    route_sec = _section(p, doc, "route")
-    gs, gi = _point_list(p, "[route] grade", route_sec.get("grade"), route_sec.get("grade_units"))
-    if "grade_source" not in route_sec:
-        raise LtdDataError(f"{p.name}: [route] grade has no 'grade_source'")
-    sources.append(("route.grade", Source(route_sec["grade_source"])))
-    coeff = val("route", "curve_resistance_coefficient")
-    curves = []
-    for k, c in enumerate(route_sec.get("curves", [])):
-        def cv(key, k=k, c=c):
-            x, s = _value(p, f"[[route.curves]][{k}] {key}", c.get(key))
-            sources.append((f"route.curves[{k}].{key}", s))
-            return x
-        curves.append((cv("start"), cv("length"), cv("radius"), cv("transition")))
+    doc, src = read_sourced_toml(p, _BRAKING_CASE, error=LtdDataError)
+    train = load_train(p.parent / doc["train"])
+    route_sec, dynamic_brake, run = doc["route"], doc["dynamic_brake"], doc["run"]
+    curves = [(c["start"], c["length"], c["radius"], c["transition"]) for c in route_sec["curves"]]
+    # the route and the controls carry the sources of the initial state, brakes and route; the case adds the run's
+    keys = ("initial.speed", "initial.head_position", "dynamic_brake.notch", "dynamic_brake.start_time",
+            "dynamic_brake.ramp_time", "traction.notch", "air_brake.notch", "route.grade",
+            "route.curve_resistance_coefficient",
+            *(f"route.curves[{k}].{key}" for k in range(len(curves)) for key in ("start", "length", "radius",
+                                                                                   "transition")))
+    sources = tuple((k, Source(src[k])) for k in keys)
+    run_sources = tuple((f"run.{k}", Source(src[f"run.{k}"])) for k in ("duration", "output_interval", "force_bound"))
     cs, ck = Route.curvature_profile(curves)
-    route = Route(gs, gi, cs, ck, coeff, tuple(sources))
-    return Scenario(train=train, route=route, controls=Controls(te, db, ab, sources=tuple(sources)),
-                    initial_speed=v0, head_position=head, duration=val("run", "duration"),
-                    output_interval=val("run", "output_interval"), force_bound=val("run", "force_bound"),
-                    sources=tuple(sources), title=str(doc.get("title", p.parent.name)))
+    grade = route_sec["grade"]
+    route = Route(grade.x, grade.y, cs, ck, route_sec["curve_resistance_coefficient"], sources)
+    controls = Controls(Controls.ramp(doc["traction"]["notch"]),
+                        Controls.ramp(dynamic_brake["notch"], dynamic_brake["start_time"], dynamic_brake["ramp_time"]),
+                        Controls.ramp(doc["air_brake"]["notch"]), sources=sources)
+    return BrakingCase(train=train, route=route, controls=controls, initial_speed=doc["initial"]["speed"],
+                       head_position=doc["initial"]["head_position"], duration=run["duration"],
+                       output_interval=run["output_interval"], force_bound=run["force_bound"],
+                       sources=sources + run_sources, title=str(doc.get("title", p.parent.name)))

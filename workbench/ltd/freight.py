@@ -14,8 +14,8 @@ import tomllib
 import numpy as np
 import pandas as pd
 
-from ..params import ParameterError
-from .data import DATA_DIR, Scenario, load_scenario
+from ..params import ParameterError, data_path
+from .data import BrakingCase, load_scenario
 from .integrate import LtdResult, simulate
 from .model import Train
 
@@ -23,15 +23,15 @@ STUDY = "freight_3pack_braking"
 SMOOTHING_S = 0.5  # moving-average window for the fluctuation measure (removes the step-scale ripple)
 
 
-def run(scenario: Scenario | None = None, **overrides) -> LtdResult:
+def run(scenario: BrakingCase | None = None, **overrides) -> LtdResult:
     """Simulate the dynamic-braking scenario.
 
     Parameters
     ----------
-    scenario : Scenario, optional
+    scenario : BrakingCase, optional
         Default: ``load_scenario("freight_3pack_braking")``.
     **overrides
-        Fields of :class:`~workbench.ltd.data.Scenario` to replace (e.g.
+        Fields of :class:`~workbench.ltd.data.BrakingCase` to replace (e.g.
         ``duration=20.0``), or ``dt`` / ``record_vehicles`` / ``method`` for the integrator.
 
     Returns
@@ -103,7 +103,7 @@ def fluctuation_end(time, compression, window=SMOOTHING_S) -> float:
 
 
 def _targets() -> dict:
-    with open(DATA_DIR / STUDY / "paper_targets.toml", "rb") as fh:
+    with open(data_path(STUDY, "paper_targets"), "rb") as fh:
         return tomllib.load(fh)
 
 
