@@ -8,13 +8,12 @@ from dataclasses import fields
 import numpy as np
 import pytest
 
-from workbench.params import ParameterError
+from workbench.params import ParameterError, data_path
 from workbench.track import alignment
 from workbench.vehicle import (
-    DATA_DIR,
     MULTIPLICITY,
     UNITS,
-    Curve,
+    TabulatedLaw,
     ThreePieceTemplate,
     VehicleFileError,
     VehicleParameterError,
@@ -32,7 +31,7 @@ STRUCTURE = {"name", "bodies", "direction", "per", "sides"}  # fields that are n
 
 def _variant(tmp_path, name, old, new, *, stem=None):
     """A copy of a shipped template with one unique piece of text replaced."""
-    text = (DATA_DIR / f"{name}.toml").read_text(encoding="utf-8")
+    text = data_path("vehicles", name).read_text(encoding="utf-8")
     assert text.count(old) == 1, f"{old!r} must occur once in {name}.toml"
     p = tmp_path / f"{stem or name}.toml"
     p.write_text(text.replace(old, new), encoding="utf-8")
@@ -90,7 +89,7 @@ def test_source_of_an_unknown_key_lists_the_section():
 
 
 def test_derived_values_agree_with_their_derivation_script():
-    spec = importlib.util.spec_from_file_location("vehicle_derive", DATA_DIR / "derive.py")
+    spec = importlib.util.spec_from_file_location("vehicle_derive", data_path("vehicles") / "derive.py")
     derive = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(derive)
     assert derive.check() == []
@@ -314,21 +313,21 @@ def test_missing_key_names_file_and_key(tmp_path):
     p = _variant(tmp_path, "australian_passenger_car",
                  'kz = { value = 350, unit = "N/mm", source = "overturning paper Table A1: est. secondary '
                  'suspension stiffness (2 per bogie) 350 N/mm" }\n', "")
-    with pytest.raises(VehicleFileError, match=r"australian_passenger_car\.toml.*secondary\.kz.*missing key"):
+    with pytest.raises(VehicleFileError, match=r"australian_passenger_car\.toml', \[secondary\] kz: missing"):
         load_vehicle(p)
 
 
 def test_unknown_unit_names_file_key_and_unit(tmp_path):
     p = _variant(tmp_path, "australian_passenger_car", 'kz = { value = 1067.6, unit = "N/mm"',
                  'kz = { value = 1067.6, unit = "N/mmm"')
-    with pytest.raises(VehicleFileError, match=r"australian_passenger_car\.toml.*primary\.kz.*'N/mmm' is not known"):
+    with pytest.raises(VehicleFileError, match=r"australian_passenger_car\.toml', \[primary\] kz: unit 'N/mmm' is not known"):
         load_vehicle(p)
 
 
 def test_unit_of_the_wrong_kind_is_refused(tmp_path):
     p = _variant(tmp_path, "australian_passenger_car", 'mass = { value = 1.895, unit = "t"',
                  'mass = { value = 1.895, unit = "m"')
-    with pytest.raises(VehicleFileError, match=r"wheelset\.mass.*'m' is a length, but this key is a mass"):
+    with pytest.raises(VehicleFileError, match=r"\[wheelset\] mass: unit 'm' is a length, but this key is a mass"):
         load_vehicle(p)
 
 
@@ -364,11 +363,11 @@ def test_missing_source_and_unknown_key_are_refused(tmp_path):
     p = _variant(tmp_path, "australian_passenger_car",
                  'cg_height = { value = 0.61, unit = "m", source = "assumed: wheel radius + 0.15 m (frame above '
                  'axle level)" }', 'cg_height = { value = 0.61, unit = "m" }')
-    with pytest.raises(VehicleFileError, match=r"bogie_frame\.cg_height.*missing 'source'"):
+    with pytest.raises(VehicleFileError, match=r"\[bogie_frame\] cg_height: missing 'source'"):
         load_vehicle(p)
     p = _variant(tmp_path, "australian_passenger_car", "[secondary]\nkx", "[secondary]\nkxx = { value = 1, "
                  'unit = "N/m", source = "typo" }\nkx', stem="typo")
-    with pytest.raises(VehicleFileError, match=r"secondary\.kxx.*not a key of \[secondary\]"):
+    with pytest.raises(VehicleFileError, match=r"\[secondary\] kxx: not a key of \[secondary\]"):
         load_vehicle(p)
 
 
@@ -386,10 +385,10 @@ def test_stop_needs_clearance_and_stiffness_or_a_curve(tmp_path):
 
 def test_curve_record_validates_its_points():
     with pytest.raises(ParameterError, match="finite"):
-        Curve((0.0, math.inf), (0.0, 1.0), "velocity", "force", "odd", "test")
+        TabulatedLaw((0.0, math.inf), (0.0, 1.0), "velocity", "force", "odd", "test")
     with pytest.raises(ParameterError, match="starting at"):
-        Curve((0.01, 0.02), (0.0, 1.0), "velocity", "force", "odd", "test")
+        TabulatedLaw((0.01, 0.02), (0.0, 1.0), "velocity", "force", "odd", "test")
     with pytest.raises(ParameterError, match="source"):
-        Curve((0.0, 1.0), (0.0, 1.0), "velocity", "force", "odd", "  ")
-    c = Curve((-1.0, 0.0, 2.0), (-2.0, 0.0, 1.0), "deflection", "force", "none", "test")
+        TabulatedLaw((0.0, 1.0), (0.0, 1.0), "velocity", "force", "odd", "  ")
+    c = TabulatedLaw((-1.0, 0.0, 2.0), (-2.0, 0.0, 1.0), "deflection", "force", "none", "test")
     assert c(np.array([-2.0, 1.0, 4.0])) == pytest.approx([-4.0, 0.5, 2.0])

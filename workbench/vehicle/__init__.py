@@ -25,13 +25,11 @@ axle box, secondary spring values per bogie side, anti-roll bar and traction rod
 """
 
 from .templates import (
-    DATA_DIR,
     MULTIPLICITY,
     UNITS,
     BodyData,
     CentrePlate,
     CrossBracing,
-    Curve,
     Damper,
     Geometry,
     PrimarySuspension,
@@ -40,6 +38,7 @@ from .templates import (
     SpringGroup,
     StaticLoads,
     Stop,
+    TabulatedLaw,
     ThreePieceTemplate,
     VehicleFileError,
     VehicleParameterError,
@@ -51,8 +50,8 @@ from .templates import (
 )
 
 __all__ = [
-    "DATA_DIR", "MULTIPLICITY", "UNITS", "BodyData", "CentrePlate", "CrossBracing", "Curve", "Damper",
+    "MULTIPLICITY", "UNITS", "BodyData", "CentrePlate", "CrossBracing", "Damper",
     "Geometry", "PrimarySuspension", "SecondarySuspension", "SideBearing", "SpringGroup", "StaticLoads", "Stop",
-    "ThreePieceTemplate", "VehicleFileError", "VehicleParameterError", "VehicleTemplate", "Wedge",
+    "TabulatedLaw", "ThreePieceTemplate", "VehicleFileError", "VehicleParameterError", "VehicleTemplate", "Wedge",
     "available_vehicles", "combine_bodies", "load_vehicle",
 ]

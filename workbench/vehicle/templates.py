@@ -38,45 +38,19 @@ and ``template.assumed()`` lists every value marked ``assumed:``.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
 
 from workbench import params as _p
+from workbench.params.units import SI_UNIT, UNITS  # noqa: F401 (the one unit table; names kept for callers)
 from workbench.track.alignment import (
     DEFAULT_RAIL_CENTRE_DISTANCE,
     STANDARD_GRAVITY,
     SUPPORTED_GAUGES,
     uncompensated_lateral_acceleration,
 )
-
-#: Folder of the shipped templates.
-DATA_DIR = Path(__file__).resolve().parents[2] / "data" / "vehicles"
-
-#: Unit spelling -> (factor to SI, dimension). A unit not listed here is an error.
-UNITS = {
-    "m": (1.0, "length"), "mm": (1e-3, "length"),
-    "kg": (1.0, "mass"), "t": (1e3, "mass"),
-    "kg m^2": (1.0, "inertia"), "t m^2": (1e3, "inertia"),
-    "N/m": (1.0, "stiffness"), "N/mm": (1e3, "stiffness"), "kN/m": (1e3, "stiffness"),
-    "kN/mm": (1e6, "stiffness"), "MN/m": (1e6, "stiffness"),
-    "N s/m": (1.0, "damping"), "kN s/m": (1e3, "damping"), "MN s/m": (1e6, "damping"),
-    "N m/rad": (1.0, "rotational stiffness"), "kN m/rad": (1e3, "rotational stiffness"),
-    "MN m/rad": (1e6, "rotational stiffness"),
-    "N": (1.0, "force"), "kN": (1e3, "force"), "MN": (1e6, "force"),
-    "N m": (1.0, "moment"), "kN m": (1e3, "moment"),
-    "m/s": (1.0, "velocity"), "mm/s": (1e-3, "velocity"), "km/h": (1.0 / 3.6, "velocity"),
-    "rad": (1.0, "angle"), "deg": (math.pi / 180.0, "angle"),
-    "-": (1.0, "dimensionless"),
-}
-
-#: SI unit of each dimension (for messages and docstrings).
-SI_UNIT = {"length": "m", "mass": "kg", "inertia": "kg m^2", "stiffness": "N/m", "damping": "N s/m",
-           "rotational stiffness": "N m/rad", "force": "N", "moment": "N m", "velocity": "m/s",
-           "angle": "rad", "dimensionless": "-"}
 
 #: How many of an element one vehicle carries, by the element's ``per`` key.
 MULTIPLICITY = {"axle_box": 8, "wheelset": 4, "bogie_side": 4, "bogie": 2}
@@ -92,17 +66,18 @@ _BODIES = {"conventional": ("wheelset", "bogie_frame", "carbody"),
            "three_piece": ("wheelset", "side_frame", "bolster", "carbody")}
 
 
-class VehicleFileError(ValueError):
-    """A vehicle template file that cannot be used: names the file and the key."""
-
-
-class VehicleParameterError(_p.ParameterError):
+class VehicleParameterError(_p.DataParameterError):
     """A value outside its physical range in a template file (names file, key, value, allowed range)."""
 
-    def __init__(self, path, err: _p.ParameterError):
-        super().__init__(err.name, err.value, err.allowed)
-        self.path = str(path)
-        self.args = (f"vehicle file {self.path!r}: {err}",)
+    what = "vehicle file"
+
+
+class VehicleFileError(_p.DataFileError):
+    """A vehicle template file that cannot be used: names the file and the key."""
+
+    what = "vehicle file"
+    noun = "vehicle"
+    range_error = VehicleParameterError
 
 
 # ----------------------------------------------------------------------------
@@ -110,7 +85,7 @@ class VehicleParameterError(_p.ParameterError):
 # ----------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class Curve:
+class TabulatedLaw:
     """Tabulated piecewise-linear characteristic ``y(x)`` (force-velocity, force-deflection).
 
     Parameters
@@ -351,7 +326,7 @@ class Damper(_Placed):
     """
 
     damping: float | None = None
-    force_velocity: Curve | None = None
+    force_velocity: TabulatedLaw | None = None
     series_stiffness: float | None = None
     force_limit: float | None = None
 
@@ -379,7 +354,7 @@ class Stop(_Placed):
     sides: str = "both"
     clearance: float | None = None
     stiffness: float | None = None
-    force_deflection: Curve | None = None
+    force_deflection: TabulatedLaw | None = None
 
     def force(self, deflection):
         """Restoring force magnitude [N] against the deflection (signed like d)."""
@@ -409,7 +384,7 @@ class SpringGroup:
     The wedge springs are separate (:class:`Wedge`).
     """
 
-    force_deflection: Curve
+    force_deflection: TabulatedLaw
     kx: float
     ky: float
     lateral_semi_spacing: float
@@ -786,235 +761,134 @@ _PRIMARY_THREE_PIECE = dict(_PRIMARY, adapter_semi_width=("length", _POS))
 _LOAD_CASE_OPTIONAL = {"payload_cg_height": ("length", _POS), "payload_Ixx": ("inertia", _POS),
                        "payload_Iyy": ("inertia", _POS), "payload_Izz": ("inertia", _POS)}
 
-_SECTIONS = {
-    "conventional": {"geometry", "carbody", "bogie_frame", "wheelset", "primary", "secondary", "load_cases"},
-    "three_piece": {"geometry", "carbody", "bolster", "side_frame", "wheelset", "primary", "spring_group",
-                    "wedge", "side_bearing", "centre_plate", "cross_bracing", "load_cases"},
+_CHECKS = {_POS: _p.positive, _NONNEG: _p.non_negative,
+           _FRAC: lambda name, x, unit: _p.in_range(name, x, 0.0, 1.0, unit=unit),
+           _ANGLE: lambda name, x, unit: _p.in_range(name, x, 0.0, math.pi / 2, low_open=True, high_open=True,
+                                                     unit=unit)}
+
+
+def _table(spec: dict, optional: dict | None = None, *, text: tuple = (), curves: dict | None = None,
+           required: bool = True) -> _p.Table:
+    """The reader's table of a spec (key -> (dimension, check); dimension None: a text with a source)."""
+    def node(dim, check, required):
+        if dim is None:
+            return _p.Text(required=required, default=None)
+        return _p.Value(dim, check=_CHECKS[check], required=required, default=None)
+
+    fields = {k: node(dim, check, True) for k, (dim, check) in spec.items()}
+    fields.update({k: node(dim, check, False) for k, (dim, check) in (optional or {}).items()})
+    fields.update({k: _p.Plain(str) for k in text})
+    fields.update({k: _p.Tabulated({a: CURVE_ABSCISSAE[a] for a in abscissae}, {ordinate: CURVE_ORDINATES[ordinate]},
+                                   required=False, default=None)
+                   for k, (abscissae, ordinate) in (curves or {}).items()})
+    return _p.Table(fields, required=required)
+
+
+_TOP_TEXT = {"kind": _p.Plain(str, choices=KINDS), "title": _p.Plain(str), "default_load_case": _p.Plain(str)}
+_LOAD_CASES = _p.TableOf(_table({"payload_mass": ("mass", _NONNEG)}, _LOAD_CASE_OPTIONAL))
+_DAMPERS = _p.TableOf(_table(_PLACED, _DAMPER_OPTIONAL, text=_PLACED_TEXT,
+                             curves={"force_velocity": (("velocity",), "force")}), required=False, nonempty=False)
+_STOPS = _p.TableOf(_table(_PLACED, _STOP_OPTIONAL, text=_PLACED_TEXT + ("sides",),
+                           curves={"force_deflection": (("deflection",), "force")}), required=False, nonempty=False)
+_SCHEMAS = {
+    "conventional": _p.Table({
+        **_TOP_TEXT, "geometry": _table(_GEOMETRY, _GEOMETRY_OPTIONAL), "carbody": _table(_BODY),
+        "bogie_frame": _table(_BODY), "wheelset": _table(_WHEELSET), "primary": _table(_PRIMARY),
+        "secondary": _table(_SECONDARY), "load_cases": _LOAD_CASES,
+        "bolster": _table(_BODY, required=False),
+        "dampers": _DAMPERS, "stops": _STOPS}),
+    "three_piece": _p.Table({
+        **_TOP_TEXT, "geometry": _table(_GEOMETRY, _GEOMETRY_OPTIONAL), "carbody": _table(_BODY),
+        "bolster": _table(_BODY), "side_frame": _table(_BODY), "wheelset": _table(_WHEELSET),
+        "primary": _table(_PRIMARY_THREE_PIECE),
+        "spring_group": _table(_SPRING_GROUP, curves={"force_deflection": (("deflection",), "force")}),
+        "wedge": _table(_WEDGE), "side_bearing": _table(_SIDE_BEARING), "centre_plate": _table(_CENTRE_PLATE),
+        "cross_bracing": _table(_CROSS_BRACING), "load_cases": _LOAD_CASES, "dampers": _DAMPERS, "stops": _STOPS}),
 }
-_OPTIONAL_SECTIONS = {"conventional": {"bolster", "dampers", "stops"}, "three_piece": {"dampers", "stops"}}
-_TOP_TEXT = ("kind", "title", "default_load_case")
 
 
 def available_vehicles() -> list:
     """Names of the templates shipped in ``data/vehicles/``."""
-    return sorted(p.stem for p in DATA_DIR.glob("*.toml"))
+    return _p.available("vehicles")
 
 
-class _Reader:
-    """Reads one file's entries, converting units and recording sources; errors name file and key."""
-
-    def __init__(self, path: Path):
-        self.path = path
-        self.sources: dict = {}
-
-    def fail(self, key: str, message: str):
-        raise VehicleFileError(f"vehicle file {str(self.path)!r}, key {key!r}: {message}")
-
-    def check(self, key: str, value: float, dim: str, check: str) -> float:
-        unit = SI_UNIT[dim]
-        try:
-            if check == _POS:
-                return _p.positive(key, value, unit)
-            if check == _NONNEG:
-                return _p.non_negative(key, value, unit)
-            if check == _FRAC:
-                return _p.in_range(key, value, 0.0, 1.0, unit=unit)
-            if check == _ANGLE:
-                return _p.in_range(key, value, 0.0, math.pi / 2, low_open=True, high_open=True, unit=unit)
-            return _p.finite(key, value, unit)
-        except _p.ParameterError as err:
-            raise VehicleParameterError(self.path, err) from None
-
-    def source_of(self, key: str, entry: dict) -> str:
-        src = entry.get("source")
-        if not isinstance(src, str) or not src.strip():
-            self.fail(key, "missing 'source' (a paper and table, a standard, a data sheet, "
-                           "'derived: <how>' or 'assumed: <reason>')")
-        return src.strip()
-
-    def unit_factor(self, key: str, unit, dim: str) -> float:
-        if unit not in UNITS:
-            self.fail(key, f"unit {unit!r} is not known; units for a {dim}: "
-                           f"{[u for u, (_, d) in UNITS.items() if d == dim]} (all: {list(UNITS)})")
-        factor, unit_dim = UNITS[unit]
-        if unit_dim != dim:
-            self.fail(key, f"unit {unit!r} is a {unit_dim}, but this key is a {dim} (units: "
-                           f"{[u for u, (_, d) in UNITS.items() if d == dim]})")
-        return factor
-
-    def number(self, key: str, entry, dim: str, check: str) -> float:
-        if not isinstance(entry, dict) or "value" not in entry:
-            self.fail(key, f"expected a table {{ value = ..., unit = \"...\", source = \"...\" }}, got {entry!r}")
-        extra = set(entry) - {"value", "unit", "source"}
-        if extra:
-            self.fail(key, f"unknown fields {sorted(extra)}; allowed: value, unit, source")
-        src = self.source_of(key, entry)
-        value = entry["value"]
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(key, f"value {value!r} is not a number")
-        if "unit" not in entry:
-            self.fail(key, f"numeric value {value!r} needs a 'unit' (a {dim}: "
-                           f"{[u for u, (_, d) in UNITS.items() if d == dim]})")
-        x = float(value) * self.unit_factor(key, entry["unit"], dim)
-        self.sources[key] = src
-        return self.check(key, x, dim, check)
-
-    def text(self, key: str, entry) -> str:
-        if not isinstance(entry, dict) or not isinstance(entry.get("value"), str):
-            self.fail(key, f"expected a table {{ value = \"...\", source = \"...\" }}, got {entry!r}")
-        extra = set(entry) - {"value", "source"}
-        if extra:
-            self.fail(key, f"unknown fields {sorted(extra)} for a text value; allowed: value, source")
-        self.sources[key] = self.source_of(key, entry)
-        return entry["value"]
-
-    def curve(self, key: str, entry, abscissae: tuple, ordinate: str) -> Curve:
-        if not isinstance(entry, dict):
-            self.fail(key, f"expected a curve table {{ {abscissae[0]} = [...], {abscissae[0]}_unit = ..., "
-                           f"{ordinate} = [...], {ordinate}_unit = ..., symmetry = ..., source = ... }}")
-        xs = [a for a in abscissae if a in entry]
-        if len(xs) != 1:
-            self.fail(key, f"a curve needs exactly one abscissa of {list(abscissae)}, got {xs}")
-        xn = xs[0]
-        allowed = {xn, f"{xn}_unit", ordinate, f"{ordinate}_unit", "symmetry", "source"}
-        missing = allowed - set(entry)
-        if missing:
-            self.fail(key, f"curve is missing {sorted(missing)}")
-        extra = set(entry) - allowed
-        if extra:
-            self.fail(key, f"unknown fields {sorted(extra)}; allowed: {sorted(allowed)}")
-        src = self.source_of(key, entry)
-        fx = self.unit_factor(f"{key}.{xn}_unit", entry[f"{xn}_unit"], CURVE_ABSCISSAE[xn])
-        fy = self.unit_factor(f"{key}.{ordinate}_unit", entry[f"{ordinate}_unit"], CURVE_ORDINATES[ordinate])
-        pts = {}
-        for name, f in ((xn, fx), (ordinate, fy)):
-            raw = entry[name]
-            if not isinstance(raw, list) or any(isinstance(v, bool) or not isinstance(v, (int, float))
-                                                for v in raw):
-                self.fail(f"{key}.{name}", f"expected a list of numbers, got {raw!r}")
-            pts[name] = tuple(float(v) * f for v in raw)
-        self.sources[key] = src
-        try:
-            return Curve(pts[xn], pts[ordinate], xn, ordinate, entry["symmetry"], src, name=key)
-        except _p.ParameterError as err:
-            raise VehicleParameterError(self.path, err) from None
-
-    def section(self, name: str, table, spec: dict, optional: dict | None = None, *, text: tuple = (),
-                curves: dict | None = None) -> dict:
-        """Values of one table by its spec; unknown keys are errors, missing required keys too."""
-        optional, curves = optional or {}, curves or {}
-        if not isinstance(table, dict):
-            self.fail(name, f"expected a table [{name}], got {table!r}")
-        known = set(spec) | set(optional) | set(text) | set(curves)
-        extra = set(table) - known
-        if extra:
-            self.fail(f"{name}.{sorted(extra)[0]}", f"not a key of [{name}]; allowed: {sorted(known)}")
-        missing = [k for k in spec if k not in table] + [k for k in text if k not in table]
-        if missing:
-            self.fail(f"{name}.{missing[0]}", f"missing key {missing[0]!r} in [{name}] (required: "
-                                              f"{sorted(set(spec) | set(text))})")
-        out = {}
-        for k, (dim, check) in {**spec, **optional}.items():
-            if k not in table:
-                out[k] = None
-            elif dim is None:
-                out[k] = self.text(f"{name}.{k}", table[k])
-            else:
-                out[k] = self.number(f"{name}.{k}", table[k], dim, check)
-        for k in text:
-            if not isinstance(table[k], str):
-                self.fail(f"{name}.{k}", f"expected a plain string, got {table[k]!r}")
-            out[k] = table[k]
-        for k, (abscissae, ordinate) in curves.items():
-            out[k] = self.curve(f"{name}.{k}", table[k], abscissae, ordinate) if k in table else None
-        return out
+def _fail(path, where: str, message: str):
+    """A VehicleFileError for the section ``where`` (``'stops.primary_lateral'``) of the file."""
+    raise VehicleFileError.at(path, tuple(where.split(".")), message, table=True)
 
 
-def _body(r: _Reader, doc: dict, name: str, cg_height: float | None = None) -> BodyData:
-    spec = _BODY if cg_height is None else _WHEELSET
-    v = r.section(name, doc[name], spec)
-    if cg_height is not None:
-        v["cg_height"] = cg_height
+def _law(path, key: str, v: dict | None) -> TabulatedLaw | None:
+    if v is None:
+        return None
     try:
-        return BodyData(name, v["mass"], v["Ixx"], v["Iyy"], v["Izz"], v["cg_height"])
+        return TabulatedLaw(v["x"], v["y"], v["x_name"], v["y_name"], v["symmetry"], v["source"], name=key)
     except _p.ParameterError as err:
-        raise VehicleParameterError(r.path, err) from None
+        raise VehicleParameterError(path, err) from None
 
 
-def _placed(r: _Reader, kind: str, section: str, name: str, table, optional: dict, curves: dict,
-            text: tuple = _PLACED_TEXT) -> dict:
-    key = f"{section}.{name}"
-    v = r.section(key, table, _PLACED, optional, text=text, curves=curves)
+def _body(path, v: dict, name: str, cg_height: float | None = None) -> BodyData:
+    try:
+        return BodyData(name, v["mass"], v["Ixx"], v["Iyy"], v["Izz"], v["cg_height"] if cg_height is None
+                        else cg_height)
+    except _p.ParameterError as err:
+        raise VehicleParameterError(path, err) from None
+
+
+def _placed(path, kind: str, key: str, v: dict, sources: dict, curve: str) -> dict:
+    v = dict(v)
     bodies = tuple(v["bodies"].split("/"))
     if len(bodies) != 2 or any(b not in _BODIES[kind] for b in bodies) or bodies[0] == bodies[1]:
-        r.fail(f"{key}.bodies", f"{v['bodies']!r} is not 'first/second' of two different bodies of "
-                                f"{list(_BODIES[kind])}")
+        _fail(path, key, f"bodies = {v['bodies']!r} is not 'first/second' of two different bodies of "
+                         f"{list(_BODIES[kind])}")
     for k, allowed in (("direction", DIRECTIONS), ("per", tuple(MULTIPLICITY)), ("sides", SIDES)):
         if k in v and v[k] not in allowed:
-            r.fail(f"{key}.{k}", f"{v[k]!r} is not one of {list(allowed)}")
+            _fail(path, key, f"{k} = {v[k]!r} is not one of {list(allowed)}")
     v["bodies"] = bodies
     if v["longitudinal_offset"] is None:
         v["longitudinal_offset"] = 0.0
-        r.sources[f"{key}.longitudinal_offset"] = ("structure: no longitudinal_offset in the file, the element "
-                                                   "sits at the wheelset or bogie centre (0 m)")
+        sources[f"{key}.longitudinal_offset"] = ("structure: no longitudinal_offset in the file, the element "
+                                                 "sits at the wheelset or bogie centre (0 m)")
+    v[curve] = _law(path, f"{key}.{curve}", v[curve])
     return v
 
 
-def _dampers(r: _Reader, kind: str, doc: dict) -> tuple:
+def _dampers(path, kind: str, values: dict, sources: dict) -> tuple:
     out = []
-    for name, table in (doc.get("dampers") or {}).items():
-        v = _placed(r, kind, "dampers", name, table, _DAMPER_OPTIONAL, {"force_velocity": (("velocity",), "force")})
+    for name, table in values["dampers"].items():
+        v = _placed(path, kind, f"dampers.{name}", table, sources, "force_velocity")
         if (v["damping"] is None) == (v["force_velocity"] is None):
-            r.fail(f"dampers.{name}", "give exactly one of 'damping' (linear) or 'force_velocity' (curve)")
+            _fail(path, f"dampers.{name}", "give exactly one of 'damping' (linear) or 'force_velocity' (curve)")
         out.append(Damper(name=name, **v))
     return tuple(out)
 
 
-def _stops(r: _Reader, kind: str, doc: dict) -> tuple:
+def _stops(path, kind: str, values: dict, sources: dict) -> tuple:
     out = []
-    for name, table in (doc.get("stops") or {}).items():
-        v = _placed(r, kind, "stops", name, table, _STOP_OPTIONAL,
-                    {"force_deflection": (("deflection",), "force")}, text=_PLACED_TEXT + ("sides",))
+    for name, table in values["stops"].items():
+        v = _placed(path, kind, f"stops.{name}", table, sources, "force_deflection")
         linear = v["clearance"] is not None and v["stiffness"] is not None
         partial = (v["clearance"] is None) != (v["stiffness"] is None)
         if partial or linear == (v["force_deflection"] is not None):
-            r.fail(f"stops.{name}", "give either 'clearance' and 'stiffness' or a 'force_deflection' curve")
+            _fail(path, f"stops.{name}", "give either 'clearance' and 'stiffness' or a 'force_deflection' curve")
         if v["force_deflection"] is not None and v["force_deflection"].symmetry != "odd":
-            r.fail(f"stops.{name}.force_deflection", "a stop curve gives |force| for deflection >= 0 from "
-                                                     "(0, 0): symmetry = \"odd\" ('sides' says where it acts)")
+            _fail(path, f"stops.{name}", "a stop curve gives |force| for deflection >= 0 from (0, 0): "
+                                         "force_deflection needs symmetry = \"odd\" ('sides' says where it acts)")
         out.append(Stop(name=name, **v))
     return tuple(out)
 
 
-def _payload(r: _Reader, doc: dict, case: str) -> BodyData | None:
+def _payload(path, v: dict, case: str) -> BodyData | None:
     key = f"load_cases.{case}"
-    v = r.section(key, doc["load_cases"][case], {"payload_mass": ("mass", _NONNEG)}, _LOAD_CASE_OPTIONAL)
     if v["payload_mass"] == 0.0:
         given = [k for k in _LOAD_CASE_OPTIONAL if v[k] is not None]
         if given:
-            r.fail(f"{key}.{given[0]}", "an empty load case (payload_mass = 0) takes no other keys")
+            _fail(path, key, f"an empty load case (payload_mass = 0) takes no other keys (got {given[0]!r})")
         return None
     missing = [k for k in _LOAD_CASE_OPTIONAL if v[k] is None]
     if missing:
-        r.fail(f"{key}.{missing[0]}", f"missing key {missing[0]!r}: a payload needs {list(_LOAD_CASE_OPTIONAL)}")
+        _fail(path, key, f"missing key {missing[0]!r}: a payload needs {list(_LOAD_CASE_OPTIONAL)}")
     return BodyData(f"payload ({case})", v["payload_mass"], v["payload_Ixx"], v["payload_Iyy"],
                     v["payload_Izz"], v["payload_cg_height"])
-
-
-def _resolve(name_or_path) -> Path:
-    if isinstance(name_or_path, Path) or str(name_or_path).endswith(".toml") or "/" in str(name_or_path):
-        p = Path(name_or_path)
-        if not p.exists():
-            raise VehicleFileError(f"vehicle file {str(p)!r} does not exist; shipped templates: "
-                                   f"{available_vehicles()}")
-        return p
-    if not isinstance(name_or_path, str):
-        raise VehicleFileError(f"vehicle {name_or_path!r} is not a name or a path; shipped templates: "
-                               f"{available_vehicles()}")
-    p = DATA_DIR / f"{name_or_path}.toml"
-    if not p.exists():
-        raise VehicleFileError(f"unknown vehicle {name_or_path!r}; known: {available_vehicles()}")
-    return p
 
 
 def load_vehicle(name_or_path, load_case: str | None = None):
@@ -1044,87 +918,69 @@ def load_vehicle(name_or_path, load_case: str | None = None):
         physical range (negative mass, zero inertia, non-monotonic curve),
         naming the file, the key, the value and what is allowed.
     """
-    path = _resolve(name_or_path)
-    try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise VehicleFileError(f"vehicle file {str(path)!r} is not valid TOML: {exc}") from None
-    r = _Reader(path)
-    for k in _TOP_TEXT:
-        if not isinstance(doc.get(k), str):
-            r.fail(k, f"missing top-level text key {k!r} (kind = one of {list(KINDS)}, title, default_load_case)")
-    kind = doc["kind"]
+    path = _p.data_path("vehicles", name_or_path, error=VehicleFileError)
+    doc = _p.load_toml(path, error=VehicleFileError)
+    kind = doc.get("kind")
     if kind not in KINDS:
-        r.fail("kind", f"{kind!r} is not one of {list(KINDS)}")
-    sections = _SECTIONS[kind]
-    for s in sorted(sections):
-        if not isinstance(doc.get(s), dict):
-            r.fail(s, f"missing section [{s}] (a {kind} template needs {sorted(sections)})")
-    extra = set(doc) - sections - _OPTIONAL_SECTIONS[kind] - set(_TOP_TEXT)
-    if extra:
-        r.fail(sorted(extra)[0], f"unknown section or key; a {kind} template has {sorted(sections)}, optional "
-                                 f"{sorted(_OPTIONAL_SECTIONS[kind])}")
-    cases = tuple(doc["load_cases"])
-    if not cases:
-        r.fail("load_cases", "at least one [load_cases.<name>] is needed")
-    case = doc["default_load_case"] if load_case is None else load_case
+        raise VehicleFileError.at(path, ("kind",), f"{kind!r} is not a kind of template", allowed=", ".join(KINDS))
+    values, sources = _p.read_sourced(doc, _SCHEMAS[kind], path=path, error=VehicleFileError)
+    cases = tuple(values["load_cases"])
+    case = values["default_load_case"] if load_case is None else load_case
     if case not in cases:
-        r.fail("default_load_case" if load_case is None else "load_cases",
-               f"load case {case!r} is not in the file; known: {list(cases)}")
+        raise VehicleFileError.at(path, ("default_load_case" if load_case is None else "load_cases",),
+                                  f"load case {case!r} is not in the file; known: {list(cases)}")
 
-    g = r.section("geometry", doc["geometry"], _GEOMETRY, _GEOMETRY_OPTIONAL)
+    g = dict(values["geometry"])
     if not any(abs(g["track_gauge"] - s) < 1e-9 for s in SUPPORTED_GAUGES):
         raise VehicleParameterError(path, _p.ParameterError("geometry.track_gauge", g["track_gauge"],
                                                             f"one of {list(SUPPORTED_GAUGES)}", "m"))
     g["track_gauge"] = min(SUPPORTED_GAUGES, key=lambda s: abs(s - g["track_gauge"]))
-    _check_profile(r, g["wheel_profile"])
+    _check_profile(path, g["wheel_profile"])
     if g["back_to_back"] >= g["track_gauge"]:
         raise VehicleParameterError(path, _p.ParameterError("geometry.back_to_back", g["back_to_back"],
                                                             f"< track gauge {g['track_gauge']} m", "m"))
     geometry = Geometry(**g)
 
-    wheelset = _body(r, doc, "wheelset", cg_height=geometry.wheel_radius)
-    r.sources["wheelset.cg_height"] = "derived: wheelset centre at the nominal wheel radius (geometry.wheel_radius)"
-    carbody_tare = _body(r, doc, "carbody")
+    wheelset = _body(path, values["wheelset"], "wheelset", cg_height=geometry.wheel_radius)
+    sources["wheelset.cg_height"] = "derived: wheelset centre at the nominal wheel radius (geometry.wheel_radius)"
+    carbody_tare = _body(path, values["carbody"], "carbody")
     for c in cases:  # every load case is checked, not only the one selected
-        p = _payload(r, doc, c)
+        p = _payload(path, values["load_cases"][c], c)
         if c == case:
             payload = p
     carbody = carbody_tare if payload is None else combine_bodies(
         "carbody", [(carbody_tare, 0.0), (replace(payload, name="payload"), 0.0)])
-    primary = (AdapterSuspension(**r.section("primary", doc["primary"], _PRIMARY_THREE_PIECE))
-               if kind == "three_piece" else PrimarySuspension(**r.section("primary", doc["primary"], _PRIMARY)))
-    common = dict(name=path.stem, kind=kind, title=doc["title"], load_case=case, load_cases=cases,
+    primary = (AdapterSuspension(**values["primary"]) if kind == "three_piece"
+               else PrimarySuspension(**values["primary"]))
+    common = dict(name=path.stem, kind=kind, title=values["title"], load_case=case, load_cases=cases,
                   geometry=geometry, carbody=carbody, carbody_tare=carbody_tare, payload=payload,
-                  wheelset=wheelset, primary=primary, dampers=_dampers(r, kind, doc), stops=_stops(r, kind, doc),
-                  path=str(path))
+                  wheelset=wheelset, primary=primary, dampers=_dampers(path, kind, values, sources),
+                  stops=_stops(path, kind, values, sources), path=str(path))
     if kind == "conventional":
-        parts = dict(bogie_frame=_body(r, doc, "bogie_frame"),
-                     bolster=_body(r, doc, "bolster") if "bolster" in doc else None,
-                     secondary=SecondarySuspension(**r.section("secondary", doc["secondary"], _SECONDARY)))
-        return VehicleTemplate(**common, **parts, sources=MappingProxyType(dict(r.sources)))
-    sg = r.section("spring_group", doc["spring_group"], _SPRING_GROUP,
-                   curves={"force_deflection": (("deflection",), "force")})
+        parts = dict(bogie_frame=_body(path, values["bogie_frame"], "bogie_frame"),
+                     bolster=_body(path, values["bolster"], "bolster") if "bolster" in values else None,
+                     secondary=SecondarySuspension(**values["secondary"]))
+        return VehicleTemplate(**common, **parts, sources=MappingProxyType(sources))
+    sg = dict(values["spring_group"])
     if sg["force_deflection"] is None:
-        r.fail("spring_group.force_deflection", "missing the two-stage vertical force_deflection curve")
-    fd = sg["force_deflection"]
+        _fail(path, "spring_group", "missing the two-stage vertical force_deflection curve")
+    fd = sg["force_deflection"] = _law(path, "spring_group.force_deflection", sg["force_deflection"])
     if fd.x[0] != 0.0 or fd.y[0] != 0.0 or any(b <= a for a, b in zip(fd.y, fd.y[1:])):
         raise VehicleParameterError(path, _p.ParameterError(
             "spring_group.force_deflection.force", list(fd.y), "starting at (0, 0) and strictly increasing"))
-    parts = dict(bolster=_body(r, doc, "bolster"), side_frame=_body(r, doc, "side_frame"),
-                 spring_group=SpringGroup(**sg),
-                 wedge=Wedge(**r.section("wedge", doc["wedge"], _WEDGE)),
-                 side_bearing=SideBearing(**r.section("side_bearing", doc["side_bearing"], _SIDE_BEARING)),
-                 centre_plate=CentrePlate(**r.section("centre_plate", doc["centre_plate"], _CENTRE_PLATE)),
-                 cross_bracing=CrossBracing(**r.section("cross_bracing", doc["cross_bracing"], _CROSS_BRACING)))
-    return ThreePieceTemplate(**common, **parts, sources=MappingProxyType(dict(r.sources)))
+    parts = dict(bolster=_body(path, values["bolster"], "bolster"),
+                 side_frame=_body(path, values["side_frame"], "side_frame"), spring_group=SpringGroup(**sg),
+                 wedge=Wedge(**values["wedge"]), side_bearing=SideBearing(**values["side_bearing"]),
+                 centre_plate=CentrePlate(**values["centre_plate"]),
+                 cross_bracing=CrossBracing(**values["cross_bracing"]))
+    return ThreePieceTemplate(**common, **parts, sources=MappingProxyType(sources))
 
 
-def _check_profile(r: _Reader, name: str) -> None:
+def _check_profile(path, name: str) -> None:
     # imported here: the profile registry is needed only to check the name
     from workbench.contact.profiles import builtin_names
 
     known = builtin_names()
     if name.lower() not in {k.lower() for k in known}:
-        r.fail("geometry.wheel_profile", f"{name!r} is not a profile of workbench.contact.profiles; known: "
-                                         f"{list(known)}")
+        raise VehicleFileError.at(path, ("geometry", "wheel_profile"), f"{name!r} is not a profile of "
+                                  f"workbench.contact.profiles; known: {list(known)}")
