@@ -276,6 +276,7 @@ class Value(_Node):
     also : tuple of str
         Further fields the entry may carry beside value, unit and source (``status``), not read.
     required : bool
+        A default makes the key optional.
     default : object, optional
         Returned when the key is absent (absent and no default: the key is left out of the values).
     """
@@ -284,7 +285,7 @@ class Value(_Node):
                  also: tuple = (), required: bool = True, default=_NOTHING):
         units_of(quantity)  # an unknown quantity fails here, when the schema is written
         self.quantity, self.check, self.units, self.text, self.also = quantity, check, units, text, tuple(also)
-        self.required, self.default = required, default
+        self.required, self.default = required and default is _NOTHING, default
 
     def read(self, ctx, raw, parts, table):
         if not isinstance(raw, dict) or "value" not in raw:
@@ -322,7 +323,7 @@ class Text(_Node):
     """A text with its source, ``{ value = "...", source = "..." }``, read as the str."""
 
     def __init__(self, *, required: bool = True, default=_NOTHING):
-        self.required, self.default = required, default
+        self.required, self.default = required and default is _NOTHING, default
 
     def read(self, ctx, raw, parts, table):
         if not isinstance(raw, dict) or not isinstance(raw.get("value"), str):
@@ -356,7 +357,8 @@ class Plain(_Node):
     def __init__(self, kind=str, *, choices: tuple | None = None, nonblank: bool = False, required: bool = True,
                  default=_NOTHING):
         self.kind = kind if isinstance(kind, tuple) else (kind,)
-        self.choices, self.nonblank, self.required, self.default = choices, nonblank, required, default
+        self.choices, self.nonblank = choices, nonblank
+        self.required, self.default = required and default is _NOTHING, default
 
     def read(self, ctx, raw, parts, table):
         ok = isinstance(raw, self.kind) and not (isinstance(raw, bool) and bool not in self.kind)
@@ -442,7 +444,8 @@ class Tabulated(_Node):
     def __init__(self, x: dict, y: dict, *, required: bool = True, default=_NOTHING):
         for q in (*x.values(), *y.values()):
             units_of(q)
-        self.x, self.y, self.required, self.default = dict(x), dict(y), required, default
+        self.x, self.y = dict(x), dict(y)
+        self.required, self.default = required and default is _NOTHING, default
 
     def read(self, ctx, raw, parts, table):
         x0, y0 = next(iter(self.x)), next(iter(self.y))
@@ -566,7 +569,8 @@ class Either(_Node):
     """The first of several nodes that reads the entry (e.g. a value, or a reference to another file)."""
 
     def __init__(self, *options: _Node, required: bool = True, default=_NOTHING):
-        self.options, self.required, self.default = options, required, default
+        self.options = options
+        self.required, self.default = required and default is _NOTHING, default
 
     def read(self, ctx, raw, parts, table):
         first = None

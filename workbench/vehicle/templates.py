@@ -771,9 +771,8 @@ def _table(spec: dict, optional: dict | None = None, *, text: tuple = (), curves
            required: bool = True) -> _p.Table:
     """The reader's table of a spec (key -> (dimension, check); dimension None: a text with a source)."""
     def node(dim, check, required):
-        if dim is None:
-            return _p.Text(required=required, default=None)
-        return _p.Value(dim, check=_CHECKS[check], required=required, default=None)
+        absent = {} if required else {"required": False, "default": None}
+        return _p.Text(**absent) if dim is None else _p.Value(dim, check=_CHECKS[check], **absent)
 
     fields = {k: node(dim, check, True) for k, (dim, check) in spec.items()}
     fields.update({k: node(dim, check, False) for k, (dim, check) in (optional or {}).items()})
