@@ -73,7 +73,6 @@ coupling loader), a single_vehicle index out of range.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -90,14 +89,19 @@ from . import articulated as _art
 from .assemble import build_vehicle
 from .templates import available_vehicles, load_vehicle
 
-TRAINSET_DIR = Path(__file__).resolve().parents[2] / "data" / "trainsets"
 ORIENTATIONS = ("forward", "reversed")
-_LENGTH = {"m": 1.0, "mm": 1e-3}
+
+
+class TrainsetFileError(_p.DataFileError):
+    """A trainset file that cannot be used: names the file and the entry."""
+
+    what = "trainset file"
+    noun = "trainset"
 
 
 def available_trainsets() -> list[str]:
     """Names of the trainsets in ``data/trainsets/``."""
-    return sorted(p.stem for p in TRAINSET_DIR.glob("*.toml"))
+    return _p.available("trainsets")
 
 
 @dataclass(frozen=True)
@@ -187,28 +191,19 @@ class Trainset:
                                         "path of a coupling .toml file")
 
 
-def _length(where: str, entry, sources: list) -> float | None:
-    if entry is None:
-        return None
-    if not isinstance(entry, dict) or not {"value", "unit", "source"} <= set(entry):
-        raise _p.ParameterError(where, entry, "{ value = ..., unit = 'm' or 'mm', source = '...' }")
-    unit = _p.choice(f"{where}.unit", entry["unit"], tuple(_LENGTH))
-    sources.append((where, str(entry["source"])))
-    return _p.positive(where, float(entry["value"]) * _LENGTH[unit], "m")
-
-
-def _gap(where: str, d: dict) -> Gap:
-    if not isinstance(d, dict) or "coupling" not in d:
-        raise _p.ParameterError(where, d, "a table with at least coupling = '<data/couplers name>'")
-    unknown = set(d) - {"coupling", "configuration", "coupler_height", "screw_length", "secant_to"}
-    if unknown:
-        raise _p.ParameterError(f"{where}", sorted(unknown), "keys coupling, configuration, coupler_height, "
-                                "screw_length, secant_to")
-    src: list = []
-    return Gap(coupling=str(d["coupling"]), configuration=d.get("configuration"),
-               coupler_height=_length(f"{where}.coupler_height", d.get("coupler_height"), src),
-               screw_length=_length(f"{where}.screw_length", d.get("screw_length"), src),
-               secant_to=_length(f"{where}.secant_to", d.get("secant_to"), src), sources=tuple(src))
+_GAP_LENGTHS = ("coupler_height", "screw_length", "secant_to")
+_GAP = _p.Table({"coupling": _p.Plain(str), "configuration": _p.Plain(str, required=False, default=None),
+                 **{k: _p.Value("length", check=_p.positive, required=False, default=None) for k in _GAP_LENGTHS}},
+                record="Gap")
+_TRAINSET = _p.Table({
+    "title": _p.Plain(str, required=False),
+    "vehicles": _p.ArrayOf(_p.Table({
+        "name": _p.Plain(str, required=False), "template": _p.Plain(str),
+        "orientation": _p.Plain(str, default="forward"), "load_case": _p.Plain(str, default=None),
+        "count": _p.Plain(int, default=1)}, record="TrainsetVehicle")),
+    "gap": _p.Table(_GAP.fields, required=False, record="Gap"),
+    "gaps": _p.TableOf(_GAP, required=False, nonempty=False),
+})
 
 
 def load_trainset(name_or_path) -> Trainset:
@@ -228,39 +223,28 @@ def load_trainset(name_or_path) -> Trainset:
         [gaps.3]                          # optional override of gap 3 (between vehicles 3 and 4, from 1)
         coupling = "..."
     """
-    p = Path(name_or_path)
-    if p.suffix != ".toml":
-        p = TRAINSET_DIR / f"{name_or_path}.toml"
-    if not p.exists():
-        raise _p.ParameterError("trainset", str(name_or_path), f"a file of data/trainsets: {available_trainsets()}")
-    with p.open("rb") as fh:
-        doc = tomllib.load(fh)
+    p = _p.data_path("trainsets", name_or_path, error=TrainsetFileError)
+    doc, sources = _p.read_sourced_toml(p, _TRAINSET, error=TrainsetFileError)
     name = p.stem
-    entries = doc.get("vehicles")
-    if not isinstance(entries, list) or not entries:
-        raise _p.ParameterError(f"{name}.vehicles", entries, "an array of [[vehicles]] tables")
     vehicles = []
-    for k, v in enumerate(entries):
-        if not isinstance(v, dict) or "template" not in v:
-            raise _p.ParameterError(f"{name}.vehicles[{k}]", v, "a table with template = '<data/vehicles name>'")
-        count = v.get("count", 1)
-        if not isinstance(count, int) or isinstance(count, bool) or count < 1:
+    for k, v in enumerate(doc["vehicles"]):
+        count = v["count"]
+        if count < 1:
             raise _p.ParameterError(f"{name}.vehicles[{k}].count", count, "an integer >= 1")
         for j in range(count):
             base = v.get("name", f"{v['template']}_{len(vehicles) + 1}")
             vname = base if count == 1 else f"{base}_{j + 1}"
-            vehicles.append(TrainsetVehicle(vname, str(v["template"]), str(v.get("orientation", "forward")),
-                                            v.get("load_case")))
-    default = doc.get("gap")
-    overrides = doc.get("gaps", {})
-    if not isinstance(overrides, dict):
-        raise _p.ParameterError(f"{name}.gaps", overrides, "tables [gaps.<k>] (k from 1) overriding [gap]")
+            vehicles.append(TrainsetVehicle(vname, v["template"], v["orientation"], v["load_case"]))
+    overrides = doc["gaps"]
     gaps = []
     for k in range(len(vehicles) - 1):
-        spec = overrides.get(str(k + 1), default)
-        if spec is None:
+        section = f"gaps.{k + 1}" if str(k + 1) in overrides else "gap"
+        g = overrides.get(str(k + 1), doc.get("gap"))
+        if g is None:
             raise _p.ParameterError(f"{name}.gap", None, f"a [gap] table (or [gaps.{k + 1}]) for gap {k + 1}")
-        gaps.append(_gap(f"{name}.gaps[{k + 1}]", spec))
+        where = f"{name}.gaps[{k + 1}]"
+        gaps.append(Gap(**g, sources=tuple((f"{where}.{key}", sources[f"{section}.{key}"]) for key in _GAP_LENGTHS
+                                           if g[key] is not None)))
     bad = [g for g in overrides if not (g.isdigit() and 1 <= int(g) <= len(vehicles) - 1)]
     if bad:
         raise _p.ParameterError(f"{name}.gaps", bad, f"gap numbers 1 .. {len(vehicles) - 1}")
@@ -507,4 +491,4 @@ def _add_gap(b: SystemBuilder, ts: Trainset, k: int, rec, st, t1, t2, car1: str,
 
 
 __all__ = ["Gap", "Trainset", "TrainsetNames", "TrainsetVehicle", "available_trainsets", "build_trainset",
-           "load_trainset", "placement", "ORIENTATIONS", "TRAINSET_DIR"]
+           "load_trainset", "placement", "ORIENTATIONS", "TrainsetFileError"]
