@@ -60,7 +60,7 @@ from pathlib import Path
 
 import numpy as np
 
-from workbench.params import ParameterError, choice, finite, in_range, positive
+from workbench.params import UNITS, ParameterError, choice, data_path, finite, in_range, positive
 
 __all__ = [
     "APPROXIMATE_MARK",
@@ -637,7 +637,8 @@ def lm_approximate(step_mm: float = 0.1, dims: LMDimensions = LMDimensions()) ->
 # Files: CSV and SIMPACK .prw / .prr
 # ---------------------------------------------------------------------------------------------
 
-_UNITS = {"mm": 1e-3, "m": 1.0}
+# the length units a CSV header may name (factors from the one table, workbench.params.units)
+_UNITS = {u: UNITS[u][0] for u in ("mm", "m")}
 _COLUMN = re.compile(r"^\s*([yz])\s*(?:_|\[|\()\s*([A-Za-z]+)\s*[\])]?\s*$")
 _META_KEYS = ("name", "kind", "source", "licence", "flange_back_y_mm", "flange_back_y_m",
               "inclination_included", "approximate", "note")
@@ -956,7 +957,7 @@ def profile_data_dir() -> Path:
     env = os.environ.get("WORKBENCH_PROFILE_DIR")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2] / "data" / "profiles"
+    return data_path("profiles")
 
 
 def builtin_names() -> tuple[str, ...]:

@@ -598,8 +598,9 @@ def estimate_psd(s, values, segment_length: float = 1024.0):
     return 2.0 * math.pi * f[1:], s_f[1:] / (2.0 * math.pi)
 
 
-_UNIT_FACTORS = {"m": 1.0, "mm": 1e-3}
-_S_UNIT_FACTORS = {"m": 1.0, "km": 1e3}
+# the units a column may name (factors from the one table, workbench.params.units)
+_UNIT_FACTORS = {u: _p.UNITS[u][0] for u in ("m", "mm")}
+_S_UNIT_FACTORS = {u: _p.UNITS[u][0] for u in ("m", "km")}
 
 
 def load_irregularities_csv(path) -> Irregularities:
