@@ -21,11 +21,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import kernels
+from ..kernels.regularisation import EPS_LENGTH
 from .characteristic import characteristic_value
 from .records import (Articulation, ArticulationJoint, BufferPair, CentreCoupler, Drawbar, InterCarbodyDamper,
                       OverturningCoupler, ScrewCoupler, ScrewCouplingSet)
-
-EPS_LENGTH = 1e-9  # m: regularises |P2 - P1| in the line elements; far below any physical hook or pivot distance
 
 
 @dataclass(frozen=True)
