@@ -2,16 +2,15 @@
 
 import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from workbench import coupling
 from workbench.coupling import CouplingDataError
-from workbench.params import ParameterError
+from workbench.params import ParameterError, data_path
 
-DATA = Path(__file__).resolve().parents[2] / "data" / "couplers"
+DATA = data_path("couplers")
 
 
 def _make_curves():

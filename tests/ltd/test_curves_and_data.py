@@ -2,17 +2,15 @@
 
 import importlib.util
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from workbench.ltd import DraftGearCurve, load_scenario, load_train, series
 from workbench.ltd.freight import pack_couplings
-from workbench.params import ParameterError, Source
+from workbench.params import ParameterError, Source, data_path
 
-ROOT = Path(__file__).resolve().parents[2]
-DATA = ROOT / "data" / "freight_3pack_braking"
+DATA = data_path("freight_3pack_braking")
 
 
 def _gear(load=((0, 0), (0.04, 4e5), (0.083, 2e6)), unload=((0, 0), (0.04, 6e4), (0.083, 3e5)), name="G"):
