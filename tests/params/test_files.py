@@ -2,6 +2,7 @@
 
 import re
 import textwrap
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -202,3 +203,23 @@ def test_a_misspelt_key_is_reported_as_missing_with_the_unknown_keys_named(tmp_p
     err = _message(tmp_path, "mass = {", "mas = {")
     assert re.search(r"\[body\] mass: missing \(required in \[body\]: mass\); not keys of \[body\]: \['mas'\]",
                      str(err)), str(err)
+
+
+@dataclass(frozen=True)
+class _Law:
+    kind: str
+    K: float
+    n: float = 1.0
+    c: float = 0.0
+
+
+def test_record_table_reads_a_text_only_field_as_text_and_leaves_defaults_to_the_record(tmp_path):
+    # a contact law's K is a stiffness (n = 1) or a Hertz constant (n = 1.5): either quantity's units are taken
+    table = record_table(_Law, {"kind": None, "K": ("stiffness", "Hertz constant"), "n": "dimensionless",
+                                "c": "damping"})
+    p = tmp_path / "law.toml"
+    p.write_text('[law]\nkind = { value = "hertz", source = "s" }\nK = { value = 1e10, unit = "N/m^1.5", '
+                 'source = "s" }\nn = { value = 1.5, unit = "-", source = "s" }\n')
+    values, _ = read_sourced_toml(p, Table({"law": table}))
+    assert values["law"] == {"kind": "hertz", "K": 1e10, "n": 1.5}
+    assert _Law(**values["law"]).c == 0.0

@@ -595,7 +595,8 @@ def record_table(cls, quantities: dict, *, checks: dict | None = None, text: tup
     cls : type
         A dataclass.
     quantities : dict
-        Field -> quantity (or tuple of quantities).
+        Field -> quantity (or tuple of quantities); None for a field that is only a text with a source
+        (a :class:`Text`, e.g. a contact law's ``kind = { value = "flores", source = ... }``).
     checks : dict, optional
         Field -> ``check`` (see :class:`Value`); the record's own ``__post_init__`` usually checks.
     text : tuple of str
@@ -610,8 +611,12 @@ def record_table(cls, quantities: dict, *, checks: dict | None = None, text: tup
     defaults = {f.name for f in fields(cls) if f.default is not MISSING or f.default_factory is not MISSING}
     checks = checks or {}
     options.setdefault("record", cls.__name__)
-    return Table({n: Value(quantities[n], check=checks.get(n), text=n in text, required=n not in defaults)
-                  for n in names}, **options)
+    def node(n):
+        if quantities[n] is None:
+            return Text(required=n not in defaults)
+        return Value(quantities[n], check=checks.get(n), text=n in text, required=n not in defaults)
+
+    return Table({n: node(n) for n in names}, **options)
 
 
 def read_sourced(doc: dict, schema: Table, *, path, error: type = DataFileError) -> tuple[dict, dict]:
