@@ -150,7 +150,7 @@ def test_a_value_a_check_refuses_is_a_parameter_error_naming_the_file(tmp_path):
     with pytest.raises(DataParameterError) as info:
         read_sourced_toml(_file(tmp_path, GOOD, "value = 1.5", "value = -1.5"), SCHEMA, error=_ToyFileError)
     assert isinstance(info.value, ParameterError) and info.value.name == "body.mass"
-    assert re.search(r"data file '.*toy\.toml': parameter 'body.mass' = -1500.0 kg is not allowed: must be "
+    assert re.search(r"toy file '.*toy\.toml': parameter 'body.mass' = -1500.0 kg is not allowed: must be "
                      r"finite and > 0", str(info.value))
 
 

@@ -39,8 +39,8 @@ def available() -> list[str]:
     return _available("couplers")
 
 
-_L, _F, _K, _C, _KR = Value("length"), Value("force"), Value("stiffness"), Value("damping"), Value("rotational stiffness")
-_ANGLE, _V, _FACTOR = Value("angle"), Value("velocity"), Value("dimensionless")
+_L, _F, _K, _C = Value("length"), Value("force"), Value("stiffness"), Value("damping")
+_KR, _ANGLE, _V, _FACTOR = Value("rotational stiffness"), Value("angle"), Value("velocity"), Value("dimensionless")
 _TOP = {"title": Plain(str, required=False), "kind": Plain(str)}
 # a tabulated characteristic and its end stop, in the table of the element it belongs to
 _CHARACTERISTIC = {"name": Plain(str, required=False), "stop_stiffness": _K,

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..ltd.curves import DraftGearCurve
-from ..params import ParameterError, Source, Sourced, choice, finite, in_range, non_negative, positive
+from ..params import ParameterError, Sourced, choice, finite, in_range, non_negative, positive
 from .characteristic import Characteristic, RestraintCurve
 from .static import static_equilibrium, tighten_screw
 

@@ -150,10 +150,10 @@ class DataParameterError(ParameterError):
 
     what = "data file"
 
-    def __init__(self, path, err: ParameterError):
+    def __init__(self, path, err: ParameterError, what: str | None = None):
         super().__init__(err.name, err.value, err.allowed)
         self.path = str(path)
-        self.args = (f"{self.what} {self.path!r}: {err}",)
+        self.args = (f"{what or self.what} {self.path!r}: {err}",)
 
 
 DataFileError.range_error = DataParameterError
@@ -233,7 +233,8 @@ class _Context:
         try:
             return check(_dotted(parts), x, unit)
         except ParameterError as err:
-            raise (self.error.range_error or DataParameterError)(self.path, err) from None
+            range_error = self.error.range_error or DataParameterError
+            raise range_error(self.path, err, self.error.what) from None
 
     def source(self, parts, entry: dict, key: str = "source") -> str:
         src = entry.get(key)
@@ -306,7 +307,7 @@ class Value(_Node):
                      allowed=f"{describe(self.quantity)} with its unit")
         if "unit" not in raw:
             ctx.fail(parts, f"numeric value {value!r} needs a 'unit'",
-                     allowed=f"units for {describe(self.quantity)}: {self.units or units_of(self.quantity)}")
+                     allowed=f"units for {describe(self.quantity)}: {list(self.units or units_of(self.quantity))}")
         if self.units is not None and unit not in self.units:
             ctx.fail(parts, f"unit {unit!r} is not one this file may use", allowed=f"{list(self.units)}")
         try:
