@@ -2,16 +2,15 @@
 
 import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from workbench import coupling
 from workbench.coupling import CouplingDataError
-from workbench.params import ParameterError
+from workbench.params import ParameterError, data_path
 
-DATA = Path(__file__).resolve().parents[2] / "data" / "couplers"
+DATA = data_path("couplers")
 
 
 def _make_curves():
@@ -106,7 +105,7 @@ def test_bad_files_give_clear_errors(tmp_path):
         coupling.load(p)
     p = _write_variant(tmp_path, "etr500_screw_coupling.toml",
                        'stroke = { value = 110, unit = "mm", source = ', 'stroke = { value = 110, unit = "mm", nosource = ')
-    with pytest.raises(CouplingDataError, match=r"\[buffer\] stroke has no 'source'"):
+    with pytest.raises(CouplingDataError, match=r"etr500_screw_coupling\.toml', \[buffer\] stroke: missing 'source'"):
         coupling.load(p)
     p = _write_variant(tmp_path, "overturning_coupler.toml", 'unit = "N/m", source = "overturning paper sec. 2: longitudinal',
                        'unit = "lbf/in", source = "overturning paper sec. 2: longitudinal')
