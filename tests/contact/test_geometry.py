@@ -282,9 +282,9 @@ def test_2d_table_slots_are_continued_and_their_gaps_bounded_between_cells_at_th
     c, ming = t.contact[:, :, 0], t.wheel[:, :, 0, G.WH_MIN_GAP]
     yp_root, yp_flange = s1002_60e1.region_bounds
     raw = np.zeros_like(t.contact)  # the search alone, without the continuation
-    g_ = s1002_60e1
-    G._table_2d(g_._W, g_._R, g_._rz_grid, g_._par, g_._ry_min, g_._ry_max, t.shift, t.roll, raw,
-                np.zeros_like(t.wheel))
+    tb = s1002_60e1.tables
+    G._table_2d(tb.wheel, tb.rail, tb.rail_envelope, tb.parameters, tb.rail_y_min, tb.rail_y_max, t.shift, t.roll,
+                raw, np.zeros_like(t.wheel))
     for k in range(3):
         valid = c[..., k, G.CP_VALID] > 0
         real = raw[:, :, 0, k, G.CP_VALID] > 0

@@ -133,7 +133,7 @@ __all__ = [
     "ContactPoint", "WheelContact", "WheelsetContact", "ContactTable", "ContactTable2D",
     "parse_inclination", "prepare_curve", "build_contact_table", "build_contact_table_2d",
     "interp_contact_1d", "interp_wheel_1d", "interp_wheelset_1d", "interp_contact_2d", "interp_wheel_2d",
-    "MAX_SHIFT", "rail_contact_end_shift",
+    "MAX_SHIFT", "rail_contact_end_shift", "GeometryTables", "profile_z_at",
 ]
 
 # -- table layout -------------------------------------------------------------------------------
@@ -440,7 +440,12 @@ def _invert(Y, TH, h, y):
 
 
 @numba.njit(cache=True)
-def _z_at(Y, Z, TH, h, y):
+def profile_z_at(Y, Z, TH, h, y):
+    """(node index i, local parameter t, height z, angle theta) of a placed profile curve at lateral y.
+
+    ``Y, Z, TH``: node columns ``C_Y, C_Z, C_TH`` of one of :attr:`ContactGeometry.tables`' curves;
+    ``h``: its node step (``P_HW`` / ``P_HR`` of the parameters).
+    """
     i, t = _invert(Y, TH, h, y)
     z = _hermite(Z[i], Z[i + 1], math.sin(TH[i]) * h, math.sin(TH[i + 1]) * h, t)
     th = TH[i] + t * (TH[i + 1] - TH[i])
@@ -558,11 +563,11 @@ def _wheel_candidates(W, R, rz, par, shift, roll, nmax, out):
         ym = gy0 + m * gh
         edge = 0.0
         # g'(y) = tan(th_w) - tan(th_r): find th_w = th_r between the neighbours of the grid minimum
-        _, _, _, tw = _z_at(Yt, Zt, THt, hw, ylo)
-        _, _, _, tr = _z_at(RY, RZ, RTH, hr, ylo)
+        _, _, _, tw = profile_z_at(Yt, Zt, THt, hw, ylo)
+        _, _, _, tr = profile_z_at(RY, RZ, RTH, hr, ylo)
         alo = tw - tr
-        _, _, _, tw = _z_at(Yt, Zt, THt, hw, yhi)
-        _, _, _, tr = _z_at(RY, RZ, RTH, hr, yhi)
+        _, _, _, tw = profile_z_at(Yt, Zt, THt, hw, yhi)
+        _, _, _, tr = profile_z_at(RY, RZ, RTH, hr, yhi)
         ahi = tw - tr
         if alo < 0.0 < ahi:
             a, b, fa, fb = ylo, yhi, alo, ahi
@@ -570,8 +575,8 @@ def _wheel_candidates(W, R, rz, par, shift, roll, nmax, out):
             ys = ym
             for _ in range(100):
                 ys = (a * fb - b * fa) / (fb - fa)
-                _, _, _, tw = _z_at(Yt, Zt, THt, hw, ys)
-                _, _, _, tr = _z_at(RY, RZ, RTH, hr, ys)
+                _, _, _, tw = profile_z_at(Yt, Zt, THt, hw, ys)
+                _, _, _, tr = profile_z_at(RY, RZ, RTH, hr, ys)
                 fs = tw - tr
                 if fs == 0.0 or b - a < 1e-13:
                     break
@@ -588,8 +593,8 @@ def _wheel_candidates(W, R, rz, par, shift, roll, nmax, out):
         else:
             ys = ym
             edge = 1.0
-        iw, tw_, zw, thw = _z_at(Yt, Zt, THt, hw, ys)
-        ir, tr_, zr, thr = _z_at(RY, RZ, RTH, hr, ys)
+        iw, tw_, zw, thw = profile_z_at(Yt, Zt, THt, hw, ys)
+        ir, tr_, zr, thr = profile_z_at(RY, RZ, RTH, hr, ys)
         z0 = _hermite(W0Z[iw], W0Z[iw + 1], math.sin(WTH[iw]) * hw, math.sin(WTH[iw + 1]) * hw, tw_)
         radius = -z0
         thp = WTH[iw] + tw_ * (WTH[iw + 1] - WTH[iw])
@@ -1156,6 +1161,11 @@ class ContactGeometry:
         y_at = yf[k - 1] + (lvl - zf[k - 1]) / (zf[k] - zf[k - 1]) * (yf[k] - yf[k - 1])
         return float(self.gauge_point[0] - (self.wheel_y + y_at))
 
+    @property
+    def tables(self) -> GeometryTables:
+        """The placed curves and parameters the compiled searches work on (for searches outside this module)."""
+        return GeometryTables(self._W, self._R, self._rz_grid, self._par, self._ry_min, self._ry_max)
+
     # -- single evaluations --
     def contacts(self, shift: float, roll: float = 0.0, z: float = 0.0) -> WheelsetContact:
         """Contact candidates of both wheels at a given wheelset position.
@@ -1192,6 +1202,30 @@ class ContactGeometry:
             raise ParameterError("shift", shift, "a shift where both wheels can touch their rails", "m")
         h = _min_gap(self._W, self._R, self._rz_grid, self._par, float(shift), phi, buf)
         return self.contacts(shift, phi, -h)
+
+
+@dataclass(frozen=True, eq=False)
+class GeometryTables:
+    """The placed profile curves and search parameters of a :class:`ContactGeometry`, for compiled searches.
+
+    Attributes
+    ----------
+    wheel, rail : numpy.ndarray
+        Nodes of the left wheel (wheelset frame) and left rail (track frame), columns ``C_Y, C_Z, C_TH, ...``.
+    rail_envelope : numpy.ndarray
+        Upper envelope of the rail head on the grid ``P_GY0 + j P_GH`` [m].
+    parameters : numpy.ndarray
+        Search parameters, indexed by the ``P_*`` constants.
+    rail_y_min, rail_y_max : float
+        Lateral extent of the rail curve [m].
+    """
+
+    wheel: np.ndarray
+    rail: np.ndarray
+    rail_envelope: np.ndarray
+    parameters: np.ndarray
+    rail_y_min: float
+    rail_y_max: float
 
 
 @dataclass(frozen=True, eq=False)

@@ -47,7 +47,7 @@ import numba
 import numpy as np
 
 from workbench.contact.geometry import (C_TH, C_Y, C_YP, C_Z, MAX_ROLL, P_HR, P_HW, P_PROM, P_R0, ContactGeometry,
-                                        _z_at)
+                                        profile_z_at)
 from workbench.params import in_range
 
 __all__ = ["MAX_YAW_SEARCH", "YawedPoint", "yawed_contacts"]
@@ -66,7 +66,7 @@ def _gap(W, R, par, shift, roll, yaw, z, u, theta):
 
     The lead is the x of P relative to the centre of its wheel circle (the axle point at u), + forward."""
     hw, hr, r0 = par[P_HW], par[P_HR], par[P_R0]
-    iw, tw, zw, thw = _z_at(W[:, C_Y], W[:, C_Z], W[:, C_TH], hw, u)
+    iw, tw, zw, thw = profile_z_at(W[:, C_Y], W[:, C_Z], W[:, C_TH], hw, u)
     rho = -zw
     cr, sr = math.cos(roll), math.sin(roll)
     cy, sy = math.cos(yaw), math.sin(yaw)
@@ -76,7 +76,7 @@ def _gap(W, R, par, shift, roll, yaw, z, u, theta):
     px = qx * cy - qy * sy
     py = shift + qx * sy + qy * cy
     pz = r0 + z + qz
-    ir, trr, zr, thr = _z_at(R[:, C_Y], R[:, C_Z], R[:, C_TH], hr, py)
+    ir, trr, zr, thr = profile_z_at(R[:, C_Y], R[:, C_Z], R[:, C_TH], hr, py)
     if py < R[0, C_Y] or py > R[R.shape[0] - 1, C_Y]:
         zr = -np.inf  # off the rail's searched part: no contact there
     yw = W[iw, C_YP] + tw * (W[iw + 1, C_YP] - W[iw, C_YP])
@@ -192,7 +192,8 @@ class YawedPoint:
 
 
 def _wheel_points(g: ContactGeometry, shift, roll, yaw, z, sign):
-    W, R, par = g._W, g._R, g._par
+    tables = g.tables
+    W, R, par = tables.wheel, tables.rail, tables.parameters
     sh, ro, ya = sign * shift, sign * roll, sign * yaw
     tgrid = np.linspace(-_THETA_MAX, _THETA_MAX, _N_THETA)
     gmin = np.empty(W.shape[0])

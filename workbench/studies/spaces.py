@@ -40,7 +40,7 @@ from ..params import ParameterError
 from .scenarios import ParameterSpec, Scenario, plain_scalar
 
 __all__ = [
-    "Case", "case_id", "Grid", "Cases", "Product", "LatinHypercube", "MonteCarlo", "Bisection",
+    "Space", "Case", "case_id", "Grid", "Cases", "Product", "LatinHypercube", "MonteCarlo", "Bisection",
     "Uniform", "Normal", "LogNormal", "TruncatedNormal", "Choice",
 ]
 
@@ -245,8 +245,8 @@ def _thaw(v):
     return v
 
 
-class _Space:
-    """A set of parameter overrides; ``points(scenario)`` lists them, validated."""
+class Space:
+    """Base of every parameter space: a set of parameter overrides; ``points(scenario)`` lists them, validated."""
 
     def __reduce__(self):  # read-only mappings do not pickle: rebuild from plain values
         return (type(self), tuple(_thaw(getattr(self, f.name)) for f in fields(self)))
@@ -262,7 +262,7 @@ class _Space:
 
 
 @dataclass(frozen=True)
-class Grid(_Space):
+class Grid(Space):
     """Full factorial over ``axes`` (name -> values); the first axis varies slowest."""
 
     axes: Mapping[str, Sequence]
@@ -296,7 +296,7 @@ class Grid(_Space):
 
 
 @dataclass(frozen=True)
-class Cases(_Space):
+class Cases(Space):
     """An explicit list of parameter records (each a mapping of overrides)."""
 
     cases: Sequence[Mapping]
@@ -320,7 +320,7 @@ class Cases(_Space):
 
 
 @dataclass(frozen=True)
-class _Sampled(_Space):
+class _Sampled(Space):
     distributions: Mapping[str, _Distribution]
     n: int
     seed: int
@@ -388,7 +388,7 @@ class MonteCarlo(_Sampled):
 
 
 @dataclass(frozen=True)
-class Product(_Space):
+class Product(Space):
     """Cross product of static spaces over disjoint parameters (the last varies fastest)."""
 
     spaces: tuple
@@ -402,7 +402,7 @@ class Product(_Space):
             raise ParameterError("Product.spaces", (), "at least one space")
         seen: set[str] = set()
         for s in self.spaces:
-            if not isinstance(s, _Space) or isinstance(s, Bisection):
+            if not isinstance(s, Space) or isinstance(s, Bisection):
                 raise ParameterError("Product.spaces", s, "static spaces (Grid, Cases, LatinHypercube, MonteCarlo, Product)")
             overlap = seen & s.names()
             if overlap:
@@ -426,7 +426,7 @@ class Product(_Space):
 # ---------------------------------------------------------------- adaptive: bisection
 
 @dataclass(frozen=True)
-class Bisection(_Space):
+class Bisection(Space):
     """Per outer case, where along ``parameter`` a criterion flips, to ``tol``.
 
     The criterion is ``summary[metric]`` itself (a boolean metric), or
@@ -464,7 +464,7 @@ class Bisection(_Space):
     metric: str
     above: float | None = None
     below: float | None = None
-    outer: _Space | None = None
+    outer: Space | None = None
 
     def __post_init__(self):
         lo, hi = _real("Bisection", "low", self.low), _real("Bisection", "high", self.high)
@@ -480,7 +480,7 @@ class Bisection(_Space):
         if not isinstance(self.metric, str) or not self.metric:
             raise ParameterError("Bisection.metric", self.metric, "the name of a summary metric")
         if self.outer is not None:
-            if not isinstance(self.outer, _Space) or isinstance(self.outer, Bisection):
+            if not isinstance(self.outer, Space) or isinstance(self.outer, Bisection):
                 raise ParameterError("Bisection.outer", self.outer, "None or a static space (Grid, Cases, ...)")
             if self.parameter in self.outer.names():
                 raise ParameterError("Bisection.outer", self.parameter, "a space that does not set the searched parameter")

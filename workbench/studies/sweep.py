@@ -39,7 +39,7 @@ from .. import __version__
 from ..params import ParameterError
 from . import executors as _ex
 from .scenarios import PARAM_PREFIX, RESERVED_COLUMNS, Scenario, resolve
-from .spaces import Bisection, Case, _Space
+from .spaces import Bisection, Case, Space
 from .store import ResultStore, git_revision
 
 __all__ = ["Sweep", "SweepResult", "run_sweep", "EXECUTORS"]
@@ -200,12 +200,12 @@ class Sweep:
     """
 
     scenario: Any
-    space: _Space
+    space: Space
     fixed: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self):
         object.__setattr__(self, "scenario", resolve(self.scenario))
-        if not isinstance(self.space, _Space):
+        if not isinstance(self.space, Space):
             raise ParameterError("space", self.space, "a Grid, Cases, LatinHypercube, MonteCarlo, Product or Bisection")
         fixed = dict(self.fixed or {})
         self.scenario.check_names(fixed, "fixed")

@@ -139,7 +139,7 @@ def flexible_balance(template: VehicleTemplate, speed: float, radius: float, can
     R = _p.positive("radius", radius, "m")
     h = _p.non_negative("cant", cant, "m")
     g = _p.positive("gravity", gravity, "m/s^2")
-    b = template._rail_centre_distance(rail_centre_distance)
+    b = template.rail_centre_distance(rail_centre_distance)
     b0 = b / 2.0
     s_phi = _p.in_range("cant / rail_centre_distance", h / b, 0.0, 1.0, high_open=True)
     c_phi = math.sqrt(1.0 - s_phi * s_phi)

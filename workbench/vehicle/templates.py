@@ -573,7 +573,8 @@ class _Template:
                 return e
         raise KeyError(f"no {what} {name!r} in vehicle {self.name!r}; known: {[e.name for e in elements]}")
 
-    def _rail_centre_distance(self, rail_centre_distance):
+    def rail_centre_distance(self, rail_centre_distance: float | None = None) -> float:
+        """2 b0 [m]: ``rail_centre_distance`` checked (> 0), or, given None, that of the template's gauge."""
         if rail_centre_distance is not None:
             return _p.positive("rail_centre_distance", rail_centre_distance, "m")
         return DEFAULT_RAIL_CENTRE_DISTANCE[self.geometry.track_gauge]
@@ -631,7 +632,7 @@ class _Template:
         """
         R = _p.positive("radius", radius, "m")
         h = _p.non_negative("cant", cant, "m")
-        b = self._rail_centre_distance(rail_centre_distance)
+        b = self.rail_centre_distance(rail_centre_distance)
         b0 = b / 2.0
         s = _p.in_range("cant / rail_centre_distance", h / b, 0.0, 1.0, high_open=True)
         g = _p.positive("gravity", gravity, "m/s^2")
@@ -652,7 +653,7 @@ class _Template:
         template's gauge. ``speed`` [m/s] may be an array.
         """
         R = _p.positive("radius", radius, "m")
-        return uncompensated_lateral_acceleration(speed, 1.0 / R, cant, self._rail_centre_distance(
+        return uncompensated_lateral_acceleration(speed, 1.0 / R, cant, self.rail_centre_distance(
             rail_centre_distance), gravity)
 
 
