@@ -5,9 +5,8 @@ import math
 import pytest
 
 from workbench.contact.creep import kalker_coefficients
+from workbench.contact.flange_climb import flange_climb_lv, flange_climb_table, nadal_limit
 from workbench.contact.hertz import STEEL
-from workbench.contact.steady import flange_climb_lv, flange_climb_table
-from workbench.criteria.nadal import nadal_limit
 from workbench.params import ParameterError
 
 FRICTIONS = (0.2, 0.3, 0.4, 0.5)

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
+from workbench.contact.flange_climb import nadal_limit
 from workbench.contact.hertz import HertzContact
 from workbench.contact.profiles import ProfileError
 from workbench.contact.steady import EquilibriumError, evaluate_wheelset
-from workbench.criteria.nadal import nadal_limit
 from workbench.params import ParameterError
 
 REPO = Path(__file__).resolve().parents[2]
