@@ -11,7 +11,8 @@ from workbench.solve import run
 from workbench.track import Alignment, Curve, RailSetup, Tangent, Transition
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.assemble import vehicle_channels
-from workbench.vehicle.assemble_three_piece import build_three_piece
+from workbench.vehicle.setup import RunSetup
+from workbench.vehicle.three_piece import build_three_piece
 
 WHEELS = [f"{k}{s}" for k in range(1, 5) for s in (1, 2)]
 
@@ -19,7 +20,8 @@ WHEELS = [f"{k}{s}" for k in range(1, 5) for s in (1, 2)]
 def _tangent_run(case):
     tpl = load_vehicle("c80_gondola_k6", case)
     track = Alignment([Tangent(2000.0)], rails=RailSetup(gauge=tpl.geometry.track_gauge))
-    system, names = build_three_piece(tpl, track, s0=50.0, speed=20.0, load_case=case)
+    builder, names = build_three_piece(tpl, track, RunSetup(speed=20.0), s0=50.0, load_case=case)
+    system = builder.build()
     return tpl, system, names, vehicle_channels(run(system, 2.0, output_rate_hz=50.0).channels, names)
 
 
@@ -54,7 +56,8 @@ def _curve_run():
     radius, cant = 800.0, 0.06
     track = Alignment([Tangent(30.0), Transition.between_radii(40.0, math.inf, radius, 0.0, cant),
                        Curve(500.0, radius, cant)], rails=RailSetup(gauge=tpl.geometry.track_gauge))
-    system, names = build_three_piece(tpl, track, s0=20.0, speed=20.0)
+    builder, names = build_three_piece(tpl, track, RunSetup(speed=20.0), s0=20.0)
+    system = builder.build()
     return tpl, names, vehicle_channels(run(system, 3.0, output_rate_hz=200.0).channels, names)
 
 

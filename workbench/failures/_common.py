@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .. import params as _p
 from ..solve import SystemBuilder
-from ..vehicle.assemble import VehicleNames
+from ..vehicle.names import VehicleNames
 from ..vehicle.templates import VehicleTemplate
 
 SIDES = {"left": ("1", 1.0), "right": ("2", -1.0)}   # side -> (name suffix of build_vehicle, sign of y)

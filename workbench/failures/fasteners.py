@@ -43,7 +43,7 @@ import numpy as np
 
 from .. import params as _p
 from ..track.flexible import load_track_parameters
-from ..vehicle.assemble import _series
+from ..vehicle.placement import kelvin_in_series
 from ._common import check_s, check_target, initial_s, prefix_of
 
 RAILS = ("left", "right")
@@ -120,9 +120,10 @@ class FastenerFailure:
         k = np.empty(s.size)
         c = np.empty(s.size)
         for m in range(mid.size):
-            k[m], c[m] = _series(sup[m, 0], sup[m, 1], piece.ground_lateral_stiffness, piece.ground_lateral_damping)
-        k[-1], c[-1] = _series(piece.rail_lateral_stiffness, piece.rail_lateral_damping,
-                               piece.ground_lateral_stiffness, piece.ground_lateral_damping)
+            k[m], c[m] = kelvin_in_series(sup[m, 0], sup[m, 1], piece.ground_lateral_stiffness,
+                                          piece.ground_lateral_damping)
+        k[-1], c[-1] = kelvin_in_series(piece.rail_lateral_stiffness, piece.rail_lateral_damping,
+                                        piece.ground_lateral_stiffness, piece.ground_lateral_damping)
         return s, k, c
 
     def apply(self, builder, names, template=None, *, track_parameters="standard_ballasted") -> dict:

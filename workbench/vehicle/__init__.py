@@ -7,6 +7,13 @@
                 (``template.source(key)``, ``template.assumed()``); quick reference numbers
                 that need no engine (total mass, static wheel load Q0, static deflections,
                 rigid-vehicle overturning speed, uncompensated acceleration)
+``setup``       ``RunSetup``: the run-level inputs (speed, friction, creep model, rail, track model,
+                contact-table range, post-derailment contact), one frozen record for every vehicle of a run
+``assemble``    ``build_vehicle(template, alignment, setup, s0=...)``: dispatches on the template type to
+                ``conventional`` (two bogies, rigid or flexible track, articulated ends) or ``three_piece``
+                (freight wagon on K6 bogies); both place their bodies with ``placement`` (static poses,
+                contact table, shared constants) and name them with ``names`` (``VehicleNames``,
+                ``vehicle_channels``: the criteria channel names)
 ``derailment``  post-derailment contact of a built vehicle: wheel candidates of every wheel against the
                 sleepers, fastenings and ballast (``add_post_derailment_contact``; two steps with
                 ``build_vehicle(..., build=False)``)
@@ -24,6 +31,7 @@ axle box, secondary spring values per bogie side, anti-roll bar and traction rod
 (``MULTIPLICITY``, ``data/vehicles/README.md``).
 """
 
+from .setup import RunSetup
 from .templates import (
     DATA_DIR,
     MULTIPLICITY,
@@ -52,7 +60,8 @@ from .templates import (
 
 __all__ = [
     "DATA_DIR", "MULTIPLICITY", "UNITS", "BodyData", "CentrePlate", "CrossBracing", "Curve", "Damper",
-    "Geometry", "PrimarySuspension", "SecondarySuspension", "SideBearing", "SpringGroup", "StaticLoads", "Stop",
+    "Geometry", "PrimarySuspension", "RunSetup", "SecondarySuspension", "SideBearing", "SpringGroup", "StaticLoads",
+    "Stop",
     "ThreePieceTemplate", "VehicleFileError", "VehicleParameterError", "VehicleTemplate", "Wedge",
     "available_vehicles", "combine_bodies", "load_vehicle",
 ]

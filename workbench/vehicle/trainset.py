@@ -88,6 +88,7 @@ from ..solve import SystemBuilder
 from ..track.alignment import Alignment
 from . import articulated as _art
 from .assemble import build_vehicle
+from .setup import RunSetup
 from .templates import available_vehicles, load_vehicle
 
 TRAINSET_DIR = Path(__file__).resolve().parents[2] / "data" / "trainsets"
@@ -362,23 +363,22 @@ def _coupler_height(ts: Trainset, k: int, t1, t2) -> float:
     return float(h.pop())
 
 
-def build_trainset(trainset, alignment: Alignment, *, s0: float, speed: float, track: str = "rigid",
+def build_trainset(trainset, alignment: Alignment, setup: RunSetup | None = None, *, s0: float,
                    single_vehicle: int | None = None, limit_load: str | None = "record",
                    builder: SystemBuilder | None = None, build: bool = True, templates: dict | None = None,
-                   **vehicle_options):
-    """The trainset on the track at its static placement, running at ``speed``; or one vehicle of it.
+                   **run):
+    """The trainset on the track at its static placement, running at the set-up's speed; or one vehicle of it.
 
     Parameters
     ----------
     trainset : Trainset or str
         A :class:`Trainset` or a name of :func:`available_trainsets`.
     alignment : Alignment
+    setup : RunSetup, optional
+        The run set-up (speed, friction, creep model, rail, track, ...), handed unchanged to every
+        :func:`~workbench.vehicle.assemble.build_vehicle`; or its fields as keywords (``**run``).
     s0 : float
         Arc length of the LEADING vehicle's centre [m]; the rear vehicle must still be on s >= 0.
-    speed : float
-        Running speed [m/s] of every vehicle.
-    track : {"rigid", "flexible"}
-        As :func:`~workbench.vehicle.assemble.build_vehicle`.
     single_vehicle : int, optional
         Build only vehicle ``single_vehicle`` (0 = leading), at its trainset position: the
         single-vehicle run of the same scenario (no gap elements). A car of an articulated section is
@@ -396,8 +396,8 @@ def build_trainset(trainset, alignment: Alignment, *, s0: float, speed: float, t
     templates : dict, optional
         Template name -> VehicleTemplate used instead of loading that name (e.g. a car with a changed cg
         height for a sensitivity study); every vehicle of that template gets it.
-    **vehicle_options
-        Passed to every ``build_vehicle`` call (friction, creep_model, rail, track_parameters).
+    **run
+        Fields of :class:`~workbench.vehicle.setup.RunSetup`, when ``setup`` is not given.
 
     Returns
     -------
@@ -408,6 +408,7 @@ def build_trainset(trainset, alignment: Alignment, *, s0: float, speed: float, t
     (buffer pairs of a screw coupling); an articulation: ``gap_<k>_joint``, ``gap_<k>_damper_1`` ..
     ``_4`` (corners), ``gap_<k>_anti_roll`` (:func:`workbench.vehicle.articulated.add_articulation`).
     """
+    setup = RunSetup.of(setup, **run)
     ts = load_trainset(trainset) if not isinstance(trainset, Trainset) else trainset
     if not isinstance(alignment, Alignment):
         raise _p.ParameterError("alignment", type(alignment).__name__, "a workbench.track.Alignment")
@@ -438,8 +439,8 @@ def build_trainset(trainset, alignment: Alignment, *, s0: float, speed: float, t
         ends, end_loads = art_ends[k]
         extra = {} if ends == ("bogie", "bogie") and end_loads == (0.0, 0.0) else {"ends": ends,
                                                                                   "end_loads": end_loads}
-        _b, names = build_vehicle(templates[k], alignment, s0=s[k], speed=speed, track=track, builder=b,
-                                  prefix=f"{v.name}_", build=False, **extra, **vehicle_options)
+        _b, names = build_vehicle(templates[k], alignment, setup, s0=s[k], builder=b, prefix=f"{v.name}_",
+                                  build=False, **extra)
         built[k] = names
         if single_vehicle is not None and any(end_loads):   # articulated neighbours' shares (articulated.py)
             _art.add_equivalent_loads(b, v.name, templates[k], names.carbody, end_loads)

@@ -15,9 +15,9 @@
 Bodies (11, all 6 DOF): carbody, ``bolster_1/2``, ``side_frame_11/12/21/22``
 (bogie k, side 1 left / 2 right, centred at y = +-primary.lateral_semi_spacing),
 ``wheelset_1..4``, all placed at their static positions at s0 with
-:func:`workbench.vehicle.assemble._pose` and lowered by the static Hertz
-approach (:func:`workbench.vehicle.assemble._static_rolling`), as
-:func:`workbench.vehicle.assemble.build_vehicle` does.
+:func:`workbench.vehicle.placement.pose_on_track` and lowered by the static Hertz
+approach (:func:`workbench.vehicle.placement.static_rolling`), as the
+conventional vehicles of :mod:`workbench.vehicle.conventional`.
 
 Elements, per what the template gives them (data/vehicles/README.md):
 
@@ -67,8 +67,9 @@ asymmetry it causes needs a wedge body, not here).
 Centre plate and side-bearing friction use ``wedge.regularisation_velocity``
 as their v_f: the template gives no other, and it is a numerical choice.
 
+Rail: ``RunSetup.rail``, default ``DEFAULT_RAIL`` (CHN60, the freight study's track).
 Not here: template dampers (none in the C80 file; ``NotImplementedError``),
-the flexible track, wedge bodies and slope friction, bolster-carbody roll
+the flexible track (``NotImplementedError``), wedge bodies and slope friction, bolster-carbody roll
 stops other than the side bearings.
 """
 
@@ -82,11 +83,16 @@ import numpy as np
 from .. import params as _p
 from ..contact.hertz import STEEL
 from ..solve import SystemBuilder
-from ..track.alignment import STANDARD_GRAVITY, Alignment
-# private helpers of the conventional assembler, reused rather than copied
-from .assemble import (CONTACT_DAMPING, MIN_CREEP_SPEED, VehicleNames, _checked_run_inputs, _Placed, _pose,
-                       _static_rolling)
+from ..track.alignment import STANDARD_GRAVITY
+from .names import VehicleNames, wheel_rail_channel_map
+from .placement import CONTACT_DAMPING, MIN_CREEP_SPEED, InitialPoses, check_run_inputs, pose_on_track, static_rolling
+from .setup import RunSetup
 from .templates import ThreePieceTemplate, load_vehicle
+
+__all__ = ["DEFAULT_RAIL", "ThreePieceNames", "build_three_piece"]
+
+#: rail profile of a three-piece wagon when the run set-up names none: CHN60 (the freight study's track)
+DEFAULT_RAIL = "CHN60"
 
 #: span [m] of the no-tension curves beyond their last node (only sets node positions; linear beyond).
 _CURVE_SPAN = 1.0
@@ -123,11 +129,9 @@ def _no_tension_curve(builder, compression, force):
     return builder.add_curve(x, y)
 
 
-def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float, load_case: str | None = None,
-                      friction=0.3, creep_model: str = "polach", rail: str = "CHN60",
-                      builder: SystemBuilder | None = None, prefix: str = "", build: bool = True,
-                      contact_range: str = "running"):
-    """One wagon on two three-piece bogies at its static position on rigid track, running at ``speed``.
+def build_three_piece(template, alignment, setup: RunSetup, *, s0: float, load_case: str | None = None,
+                      builder: SystemBuilder | None = None, prefix: str = ""):
+    """One wagon on two three-piece bogies at its static position on rigid track, added to a builder.
 
     Parameters
     ----------
@@ -135,27 +139,20 @@ def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float
         From :func:`workbench.vehicle.load_vehicle` (kind ``three_piece``).
     alignment : Alignment
         The track; its gauge must be the template's.
+    setup : RunSetup
+        Speed, friction, creep model, rail (default ``DEFAULT_RAIL``: the template names none), table range
+        (``"running"``: +-30 mm, or ``"full"``: on to where both wheels have left their rails); the track
+        must be ``"rigid"``.
     s0 : float
         Arc length of the vehicle centre [m]; the whole vehicle on s >= 0.
-    speed : float
-        Initial running speed V [m/s], >= 0.
     load_case : str, optional
         A load case of the template (``"tare"``, ``"laden"``); default the template's own.
-    friction : float or (float, float)
-        Wheel-rail friction [-], both wheels or (left, right).
-    creep_model : str
-        ``workbench.contact.creep.MODELS``.
-    rail : str
-        Rail profile name (the template names none; the freight study's track is CHN60).
-    builder, prefix, build :
+    builder, prefix :
         As :func:`workbench.vehicle.assemble.build_vehicle`.
-    contact_range : str
-        The wheel-rail table's shift range, ``workbench.vehicle.assemble.CONTACT_RANGES``: ``"running"``
-        (+-30 mm) or ``"full"`` (on to where both wheels have left their rails).
 
     Returns
     -------
-    (System or SystemBuilder, ThreePieceNames)
+    (SystemBuilder, ThreePieceNames)
 
     References
     ----------
@@ -164,25 +161,30 @@ def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float
     """
     if not isinstance(template, ThreePieceTemplate):
         raise _p.ParameterError("template", type(template).__name__, "a ThreePieceTemplate (kind 'three_piece')")
-    if not isinstance(alignment, Alignment):
-        raise _p.ParameterError("alignment", type(alignment).__name__, "a workbench.track.Alignment")
+    if not isinstance(setup, RunSetup):
+        raise _p.ParameterError("setup", type(setup).__name__, "a RunSetup")
+    if setup.track != "rigid":
+        raise NotImplementedError(f"vehicle {template.name!r} (three-piece bogies) runs on rigid track only so far; "
+                                  f"track = {setup.track!r}")
     if load_case is not None and load_case != template.load_case:
         _p.choice("load_case", load_case, tuple(template.load_cases))
         template = load_vehicle(template.path, load_case)
     if template.dampers:
         raise NotImplementedError(f"vehicle {template.name!r}: [dampers.*] on a three-piece wagon are not built yet")
-    V, mu, s0, table = _checked_run_inputs(template, alignment, speed, friction, s0, rail, contact_range)
+    rail = setup.rail or DEFAULT_RAIL
+    s0, table = check_run_inputs(template, alignment, setup, s0, rail)
+    V, mu = setup.speed, setup.friction
     geo = template.geometry
     gauge, inc = alignment.rails.gauge, alignment.rails.inclination_slope
     a, w, r0 = geo.semi_bogie_centre_distance, geo.semi_wheelbase, geo.wheel_radius
     # static loads with standard gravity: the SystemBuilder default (a builder with other gravity: preload off)
     loads = template.static_loads(STANDARD_GRAVITY)
     c_nest = template.static_deflections(STANDARD_GRAVITY)["secondary"]
-    dz, r_roll = _static_rolling(geo.wheel_profile, rail, gauge, geo.back_to_back, r0, inc, loads.wheel, mu[0])
+    dz, r_roll = static_rolling(geo.wheel_profile, rail, gauge, geo.back_to_back, r0, inc, loads.wheel, mu[0])
 
     b = SystemBuilder(alignment) if builder is None else builder
     n = lambda s: f"{prefix}{s}"  # noqa: E731 - name helper
-    place = _Placed()
+    place = InitialPoses()
     car, bol, sf, ws = template.carbody, template.bolster, template.side_frame, template.wheelset
     pr, sg, wd = template.primary, template.spring_group, template.wedge
     sb, cp, xb_ = template.side_bearing, template.centre_plate, template.cross_bracing
@@ -192,12 +194,12 @@ def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float
     SIDES = (("1", 1.0), ("2", -1.0))
 
     def add(name, body, s_lo, s_hi, height, y=0.0, spin=0.0):
-        r, q, R, kappa = _pose(alignment, s_lo, s_hi, height + dz)
+        r, q, R, kappa = pose_on_track(alignment, s_lo, s_hi, height + dz)
         r = r + R[:, 1] * y
         omega = R.T @ np.array([0.0, 0.0, V * kappa])
         omega[1] += spin
         b.add_body(name, body.mass, (body.Ixx, body.Iyy, body.Izz), r0=r, q0=q, v0=V * R[:, 0], omega0=omega)
-        place.poses[name] = (r, R)
+        place.place(name, r, R)
 
     carbody = n("carbody")
     add(carbody, car, s0 - a, s0 + a, car.cg_height)
@@ -350,13 +352,9 @@ def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float
     wr = tuple(n(f"wr{k + 1}") for k in range(4))
     cmap = {}
     for k in range(4):
-        b.add_wheel_rail(wr[k], wheelsets[k], "ground", table, r0, STEEL, mu[0], mu[1], creep_model=creep_model,
-                         normal_damping=CONTACT_DAMPING, min_speed=MIN_CREEP_SPEED)
-        for side, sid in (("left", "1"), ("right", "2")):
-            for q in ("Y_N", "Q_N", "X_N", "contact_angle_rad", "creepage_x", "creepage_y", "spin_1_per_m",
-                      "rise_m", "derailed"):
-                cmap[f"{wr[k]}_{side}_{q}"] = f"{prefix}wheel_{k + 1}{sid}_{q}"
-        cmap[f"{wr[k]}_lateral_m"] = f"{prefix}wheelset_{k + 1}_lateral_m"
+        b.add_wheel_rail(wr[k], wheelsets[k], "ground", table, r0, STEEL, mu[0], mu[1],
+                         creep_model=setup.creep_model, normal_damping=CONTACT_DAMPING, min_speed=MIN_CREEP_SPEED)
+        cmap.update(wheel_rail_channel_map(wr[k], k + 1, prefix))
     names = ThreePieceNames(
         carbody=carbody, bogies=bolsters, wheelsets=wheelsets, wheel_rail=wr, channel_map=cmap,
         static_wheel_load_N=loads.wheel, wheel_radius_m=r0, reference_offset_m=-(a + w), contact_table=table,
@@ -364,4 +362,4 @@ def build_three_piece(template, alignment: Alignment, *, s0: float, speed: float
         adapters=tuple(adapters), spring_groups=tuple(groups), wedge_springs=tuple(wedge_springs),
         wedges=tuple(wedges), centre_plates=tuple(plates), side_bearings=tuple(bearings), frictions=tuple(frictions),
         static_nest_compression_m=c_nest)
-    return (b.build() if build else b), names
+    return b, names
