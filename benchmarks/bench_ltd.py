@@ -5,7 +5,7 @@ dynamic braking from 73 km/h), integrated by the default linearly implicit ROS2
 loop at the step :func:`workbench.ltd.stable_time_step` chooses. Reported:
 
 * compile (or cache load) + first run of a 0.1 s case in this process, separately;
-* the median (and min / max) of ``--repeat`` full runs, each ``workbench.ltd.freight.run()``
+* the median (and min / max) of ``--repeat`` full runs, each ``workbench.studies.freight_3pack_braking.run()``
   from the loaded scenario (flattening, the compiled loop, building the DataFrame);
 * the compiled loop alone (``_run``) for the same case;
 * optionally (``--rk4``) the explicit RK4 reference at its stability step.
@@ -45,8 +45,8 @@ def main() -> None:
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
     t0 = time.perf_counter()
-    from workbench.ltd import freight, load_scenario
-    from workbench.ltd import integrate
+    from workbench.ltd import integrate, load_scenario
+    from workbench.studies import freight_3pack_braking as freight
     t_import = time.perf_counter() - t0
     sc = load_scenario("freight_3pack_braking")
 

@@ -1,4 +1,4 @@
-"""Wall time of the overturning scenario (workbench/studies/overturning.py): one case per set-up.
+"""Wall time of the overturning_guard_rail scenario (workbench/studies/overturning_guard_rail.py): one case per set-up.
 
 Each set-up is run twice in this process; the first run includes the compile (or cache load), the
 second is reported as the steady cost. Prints one JSON line per set-up: wall time of build + run [s],
@@ -13,7 +13,7 @@ import argparse
 import json
 import time
 
-from workbench.studies import overturning as ov
+from workbench.studies import overturning_guard_rail as ov
 
 from _timing import describe
 
@@ -31,7 +31,7 @@ def main() -> None:
         walls = []
         for _ in range(2):
             t0 = time.perf_counter()
-            r = ov.OVERTURNING(**s, speed_kmh=110.0, duration_s=args.duration, stop_at_derailment=False)
+            r = ov.OVERTURNING_GUARD_RAIL(**s, speed_kmh=110.0, duration_s=args.duration, stop_at_derailment=False)
             walls.append(time.perf_counter() - t0)
         print(json.dumps({"setup": s, "duration_s": args.duration, "first_wall_s": round(walls[0], 2),
                           "wall_s": round(walls[1], 2), "real_time_factor": round(r.summary["real_time_factor"], 3),

@@ -1,6 +1,6 @@
 """The Tierp axle-journal-failure check (issue 5): plays at which the leading wheelset's derailment changes.
 
-Runs :func:`workbench.failures.tierp.play_thresholds` (scan 10-120 mm, bisection to 1 mm) for the KTH
+Runs :func:`workbench.studies.x2000_guidance.play_thresholds` (scan 10-120 mm, bisection to 1 mm) for the KTH
 conditional parameters: longitudinal play 40/50/60 mm, mu_a-t 0.1/0.3, wheel-rail mu 0.4, failure at Tfp1.
 Prints every run and the brackets, and the wall time. Plain script:
 
@@ -12,7 +12,7 @@ Prints every run and the brackets, and the wall time. Plain script:
 import sys
 import time
 
-from workbench.failures.tierp import play_thresholds
+from workbench.studies.x2000_guidance import play_thresholds
 
 
 def main(quick: bool) -> None:

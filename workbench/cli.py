@@ -84,12 +84,11 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_kernels)
     p = sub.add_parser("version", help="print the version")
     p.set_defaults(func=lambda _a: print(__version__) or 0)
-    from .studies.cli import add_sweep_parser
+    from .contact.cli import add_contact_parser
+    from .studies.cli import add_run_parser, add_sweep_parser
 
     add_sweep_parser(sub)
-    from .contact.cli import add_contact_parser
     add_contact_parser(sub)
-    from .vehicle.cli import add_run_parser
     add_run_parser(sub)
     args = parser.parse_args(argv)
     return args.func(args)

@@ -26,8 +26,8 @@
 # irregularities. Guard rail inside the low rail: K_gr = 250 MN/m, L_gb = 10 mm, H_gt = 15 mm, Hertz
 # normal force F = C_H d^1.5 (eq. 1), Coulomb friction 0.3 (eq. 2).
 #
-# **The workbench's model** is the scenario `overturning` (`workbench/studies/overturning.py`, its
-# docstring lists every element and source): the trainset `overturning_five_car`
+# **The workbench's model** is the scenario `overturning_guard_rail` (`workbench/studies/overturning_guard_rail.py`,
+# its docstring lists every element and source): the trainset `overturning_five_car`
 # (`data/trainsets`, coupler `data/couplers/overturning_coupler.toml`), the car template
 # `data/vehicles/australian_passenger_car.toml` (values the paper does not give are marked `assumed`
 # there, each with its reason), moving track pieces under each wheelset (`data/track/standard_ballasted.toml`),
@@ -86,11 +86,10 @@ import pandas as pd
 
 from workbench import report, studies
 from workbench.config import quick_mode
-from workbench.studies import overturning as ov
+from workbench.studies import overturning_guard_rail as ov
 from workbench.vehicle.overturning import flexible_overturning_speed
 
 quick = quick_mode() if QUICK is None else QUICK
-have = ov.availability()
 if quick:
     # quick mode (CI): one car on rigid track, coarse searches; the same code, lower resolution
     n_cars, track, duration_s = 1, "rigid", 6.0
@@ -99,10 +98,6 @@ if quick:
     map_L_gb_mm, map_H_gt_mm, map_K_gr_MN_per_m, map_search_kmh = (5.0,), (15.0,), (250.0,), (116.0, 140.0)
     map_five_car_cells = ()
     sens_search_kmh, workers = (110.0, 130.0), 1
-if n_cars == 5 and not have["trainset"]:
-    print("the trainset (workbench.vehicle.trainset) is missing in this tree: one car only")
-    n_cars = 1
-guard_ok = have["guard_rail"]
 # the sensitivity and map searches run one car on the same track (five cars: ~10x the time per case)
 side_cars = 1
 base = dict(n_cars=n_cars, track=track, duration_s=duration_s)
@@ -112,14 +107,13 @@ work = Path(tempfile.mkdtemp(prefix="overturning_"))
 t_start = time.perf_counter()
 tpl = ov.vehicle_template()
 qs = flexible_overturning_speed(tpl, ov.RADIUS_M, ov.CANT_M)
-print(f"quick mode: {quick}; cars: {n_cars}; track: {track}; parts available: {have}")
+print(f"quick mode: {quick}; cars: {n_cars}; track: {track}")
 print(f"quasi-static references (workbench.vehicle.overturning, one car): rigid-body overturning speed "
       f"{tpl.overturning_speed(ov.RADIUS_M, ov.CANT_M) * 3.6:.1f} km/h, with suspension roll and shift "
       f"{qs.speed * 3.6:.1f} km/h (mean low-rail wheel load reaches zero)")
-if guard_ok:
-    print(f"guard rail: C_H = {ov.guard_rail_hertz_constant():.4g} N/m^1.5 (eq. 1, from the wheel radius at the "
-          "back-face edge, the S1002 flange-back radius 20.5 mm and the head radius 13 mm; "
-          "data/obstacles/overturning_guard_rail.toml)")
+print(f"guard rail: C_H = {ov.guard_rail_hertz_constant():.4g} N/m^1.5 (eq. 1, from the wheel radius at the "
+      "back-face edge, the S1002 flange-back radius 20.5 mm and the head radius 13 mm; "
+      "data/obstacles/overturning_guard_rail.toml)")
 
 # %% [markdown]
 # ## 1. Critical overturning speed
@@ -182,49 +176,44 @@ report.save_figure(fig, "front_bogie_lift_and_loads")
 
 # %%
 guard_runs = {}
-if guard_ok:
-    for label, lgb in (("paper L_gb", L_gb_mm), ("tighter L_gb", L_gb_small_mm)):
-        for on in (False, True):
-            key = (label, on)
-            if not on and label != "paper L_gb":
-                continue
-            guard_runs[key] = ov.OVERTURNING(**base, speed_kmh=paper_overspeed_kmh, guard_rail=on, L_gb_mm=lgb,
-                                             H_gt_mm=H_gt_mm, K_gr_MN_per_m=K_gr_MN_per_m)
-    guard_table = pd.DataFrame([
-        {"case": f"{label}, guard rail {'on' if on else 'off'}", "L_gb [mm]": L_gb_mm if label == "paper L_gb" else L_gb_small_mm,
-         "derailed": r.summary["derailed"], "derailed at [s]": r.summary["derailed_time_s"],
-         "wheel": r.summary["derailed_wheel"], "rise limit [mm]": r.summary["derailment_rise_limit_m"] * 1e3,
-         "max rise wheel 11 [mm]": r.summary["max_rise_11_m"] * 1e3,
-         **{f"max guard-rail Fy {w} [kN]": (None if r.summary[f"max_guard_rail_force_y_{w}_N"] is None
-                                            else r.summary[f"max_guard_rail_force_y_{w}_N"] / 1e3) for w in ov.LOW_WHEELS}}
-        for (label, on), r in guard_runs.items()])
-    report.save_table(guard_table, "guard_rail_runs")
-else:
-    guard_table = pd.DataFrame()
-    print("the guard rail (obstacle contact) is missing in this tree: section 3 is skipped")
+for label, lgb in (("paper L_gb", L_gb_mm), ("tighter L_gb", L_gb_small_mm)):
+    for on in (False, True):
+        key = (label, on)
+        if not on and label != "paper L_gb":
+            continue
+        guard_runs[key] = ov.OVERTURNING_GUARD_RAIL(**base, speed_kmh=paper_overspeed_kmh, guard_rail=on,
+                                                    L_gb_mm=lgb, H_gt_mm=H_gt_mm, K_gr_MN_per_m=K_gr_MN_per_m)
+guard_table = pd.DataFrame([
+    {"case": f"{label}, guard rail {'on' if on else 'off'}", "L_gb [mm]": L_gb_mm if label == "paper L_gb" else L_gb_small_mm,
+     "derailed": r.summary["derailed"], "derailed at [s]": r.summary["derailed_time_s"],
+     "wheel": r.summary["derailed_wheel"], "rise limit [mm]": r.summary["derailment_rise_limit_m"] * 1e3,
+     "max rise wheel 11 [mm]": r.summary["max_rise_11_m"] * 1e3,
+     **{f"max guard-rail Fy {w} [kN]": (None if r.summary[f"max_guard_rail_force_y_{w}_N"] is None
+                                        else r.summary[f"max_guard_rail_force_y_{w}_N"] / 1e3) for w in ov.LOW_WHEELS}}
+    for (label, on), r in guard_runs.items()])
+report.save_table(guard_table, "guard_rail_runs")
 guard_table
 
 # %% tags=["nbval-ignore-output"]
-if guard_ok:
-    fig, axes = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
-    for col, label in enumerate(("paper L_gb", "tighter L_gb")):
-        r = guard_runs[(label, True)]
-        ch = r.channels
-        els = [c for c in ch.columns if c.startswith("guard_rail_car_1_ws_") and c.endswith("_force_y_N")]
-        for c in sorted(els):
-            ws = c.split("_ws_")[1].split("_")[0]
-            axes[0, col].plot(ch["time_s"], ch[c].abs() / 1e3, label=f"wheel {ws}1")
-            axes[1, col].plot(ch["time_s"], ch[f"{pre}wheel_{ws}1_rise_m"] * 1e3, label=f"wheel {ws}1")
-        lgb = L_gb_mm if label == "paper L_gb" else L_gb_small_mm
-        axes[0, col].set(ylabel="guard-rail lateral force [kN]",
-                         title=f"{paper_overspeed_kmh:g} km/h, L_gb = {lgb:g} mm, H_gt = {H_gt_mm:g} mm")
-        for lim in (ov.FLANGE_HEIGHT_M, r.summary["derailment_rise_limit_m"]):
-            axes[1, col].axhline(lim * 1e3, color="k", lw=0.8, ls=":")
-        if r.summary["derailed"]:
-            axes[1, col].axvline(r.summary["derailed_time_s"], color="k", lw=0.8, ls="--")
-        axes[1, col].set(xlabel="time [s]", ylabel="low-rail wheel rise [mm]", ylim=(-5, 80))
-        axes[0, col].legend(fontsize="small")
-    report.save_figure(fig, "guard_rail_forces")
+fig, axes = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
+for col, label in enumerate(("paper L_gb", "tighter L_gb")):
+    r = guard_runs[(label, True)]
+    ch = r.channels
+    els = [c for c in ch.columns if c.startswith("guard_rail_car_1_ws_") and c.endswith("_force_y_N")]
+    for c in sorted(els):
+        ws = c.split("_ws_")[1].split("_")[0]
+        axes[0, col].plot(ch["time_s"], ch[c].abs() / 1e3, label=f"wheel {ws}1")
+        axes[1, col].plot(ch["time_s"], ch[f"{pre}wheel_{ws}1_rise_m"] * 1e3, label=f"wheel {ws}1")
+    lgb = L_gb_mm if label == "paper L_gb" else L_gb_small_mm
+    axes[0, col].set(ylabel="guard-rail lateral force [kN]",
+                     title=f"{paper_overspeed_kmh:g} km/h, L_gb = {lgb:g} mm, H_gt = {H_gt_mm:g} mm")
+    for lim in (ov.FLANGE_HEIGHT_M, r.summary["derailment_rise_limit_m"]):
+        axes[1, col].axhline(lim * 1e3, color="k", lw=0.8, ls=":")
+    if r.summary["derailed"]:
+        axes[1, col].axvline(r.summary["derailed_time_s"], color="k", lw=0.8, ls="--")
+    axes[1, col].set(xlabel="time [s]", ylabel="low-rail wheel rise [mm]", ylim=(-5, 80))
+    axes[0, col].legend(fontsize="small")
+report.save_figure(fig, "guard_rail_forces")
 
 # %% [markdown]
 # **Reading the guard-rail runs.** On this track a centred S1002 wheelset has about
@@ -256,21 +245,18 @@ if guard_ok:
 
 # %%
 head_runs = []
-if guard_ok:
-    for head in ("line", "box"):
-        for lgb in (L_gb_mm, L_gb_small_mm):
-            r = ov.OVERTURNING(**side, speed_kmh=paper_overspeed_kmh, guard_rail=True, guard_rail_head=head,
-                               L_gb_mm=lgb, H_gt_mm=H_gt_mm, K_gr_MN_per_m=K_gr_MN_per_m)
-            sm = r.summary
-            head_runs.append({"head": head, "L_gb [mm]": lgb, "derailed": sm["derailed"],
-                              "derailed at [s]": sm["derailed_time_s"],
-                              "max rise wheel 11 [mm]": sm["max_rise_11_m"] * 1e3,
-                              **{f"max guard-rail Fy {w} [kN]": sm[f"max_guard_rail_force_y_{w}_N"] / 1e3
-                                 for w in ov.LOW_WHEELS}})
-    head_table = pd.DataFrame(head_runs)
-    report.save_table(head_table, "guard_rail_head_model")
-else:
-    head_table = pd.DataFrame()
+for head in ("line", "box"):
+    for lgb in (L_gb_mm, L_gb_small_mm):
+        r = ov.OVERTURNING_GUARD_RAIL(**side, speed_kmh=paper_overspeed_kmh, guard_rail=True, guard_rail_head=head,
+                                      L_gb_mm=lgb, H_gt_mm=H_gt_mm, K_gr_MN_per_m=K_gr_MN_per_m)
+        sm = r.summary
+        head_runs.append({"head": head, "L_gb [mm]": lgb, "derailed": sm["derailed"],
+                          "derailed at [s]": sm["derailed_time_s"],
+                          "max rise wheel 11 [mm]": sm["max_rise_11_m"] * 1e3,
+                          **{f"max guard-rail Fy {w} [kN]": sm[f"max_guard_rail_force_y_{w}_N"] / 1e3
+                             for w in ov.LOW_WHEELS}})
+head_table = pd.DataFrame(head_runs)
+report.save_table(head_table, "guard_rail_head_model")
 head_table
 
 # %% [markdown]
@@ -304,16 +290,15 @@ wb = {
     "critical speed, derails [km/h]": v_bad,
     "derailment time at the first derailing speed [s]": float(bad["derailed_time_s"]),
 }
-if guard_ok:
-    g = guard_runs[("paper L_gb", True)].summary
-    wb["guard rail at the overspeed: derailed [0/1]"] = float(g["derailed"])
-    wb["guard rail at the overspeed: max lateral force, leading low wheel [kN]"] = g["max_guard_rail_force_y_11_N"] / 1e3
-    wb["guard rail at the overspeed: max lateral force, other low wheels [kN]"] = max(
-        g[f"max_guard_rail_force_y_{w}_N"] for w in ov.LOW_WHEELS[1:]) / 1e3
-    box = next(r for r in head_runs if r["head"] == "box" and r["L_gb [mm]"] == L_gb_small_mm)
-    wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): derailed [0/1]"] = float(box["derailed"])
-    wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): max lateral force, leading low wheel [kN]"] = \
-        box["max guard-rail Fy 11 [kN]"]
+g = guard_runs[("paper L_gb", True)].summary
+wb["guard rail at the overspeed: derailed [0/1]"] = float(g["derailed"])
+wb["guard rail at the overspeed: max lateral force, leading low wheel [kN]"] = g["max_guard_rail_force_y_11_N"] / 1e3
+wb["guard rail at the overspeed: max lateral force, other low wheels [kN]"] = max(
+    g[f"max_guard_rail_force_y_{w}_N"] for w in ov.LOW_WHEELS[1:]) / 1e3
+box = next(r for r in head_runs if r["head"] == "box" and r["L_gb [mm]"] == L_gb_small_mm)
+wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): derailed [0/1]"] = float(box["derailed"])
+wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): max lateral force, leading low wheel [kN]"] = \
+    box["max guard-rail Fy 11 [kN]"]
 table = pd.DataFrame([{"quantity": k, "paper": v, "paper source": src, "workbench": wb.get(k, np.nan)}
                       for k, (v, src) in paper.items()])
 table["difference"] = table["workbench"] - table["paper"]
@@ -358,34 +343,31 @@ sens_table
 # %%
 # one car, no guard rail: (highest speed survived, lowest derailed)
 reference_kmh = (float(sens_table["speed_kmh_low"].iloc[0]), float(sens_table["speed_kmh_high"].iloc[0]))
-if guard_ok:
-    cells = ov.containment_cells(map_L_gb_mm, map_H_gt_mm, map_K_gr_MN_per_m, heads=map_heads,
-                                 H_gt_for_K_gr_mm=H_gt_mm, K_gr_for_H_gt_MN_per_m=K_gr_MN_per_m)
-    cmap_df, cmap_sweep = ov.containment_map(work / "containment", cells, low=map_search_kmh[0],
-                                             high=map_search_kmh[1], tol=max(search_tol_kmh, map_tol_kmh),
-                                             reference_kmh=reference_kmh, **pool, **side)
-    axes_cols = [f"param.{a}" for a in ov.MAP_AXES]
-    held = cmap_df[axes_cols + ["status", "evaluations", "held", "held_kmh", "derails_kmh", "effect",
-                                "change_vs_no_guard_rail_kmh", "change_resolution_kmh"]].rename(
-        columns={"held_kmh": "highest speed held [km/h]", "derails_kmh": "lowest derailed [km/h]",
-                 "effect": "effect on the critical speed", "change_vs_no_guard_rail_kmh": "change vs no guard rail [km/h]",
-                 "change_resolution_kmh": "change resolution +- [km/h]"})
-    report.save_table(held, "containment_map")
-    print(f"{len(cells)} guard-rail geometries, {len(cmap_sweep.results())} runs, {cmap_sweep.wall_time_s:.0f} s; "
-          f"one car without a guard rail survives {reference_kmh[0]:.2f} and derails at {reference_kmh[1]:.2f} km/h")
-    for head, h in held.groupby("param.guard_rail_head", sort=False):
-        eff = h["effect on the critical speed"].value_counts()
-        best = h.loc[h["highest speed held [km/h]"].fillna(-np.inf).idxmax()]
-        print(f"'{head}' head, {len(h)} geometries: raises the critical speed in {eff.get('raises', 0)}, lowers it "
-              f"in {eff.get('lowers', 0)}, no change within the brackets in {eff.get('none within the brackets', 0)}; "
-              f"best: L_gb {best['param.L_gb_mm']:g} mm, H_gt {best['param.H_gt_mm']:g} mm, "
-              f"K_gr {best['param.K_gr_MN_per_m']:g} MN/m holds {best['held']} km/h")
-else:
-    held = pd.DataFrame()
+cells = ov.containment_cells(map_L_gb_mm, map_H_gt_mm, map_K_gr_MN_per_m, heads=map_heads,
+                             H_gt_for_K_gr_mm=H_gt_mm, K_gr_for_H_gt_MN_per_m=K_gr_MN_per_m)
+cmap_df, cmap_sweep = ov.containment_map(work / "containment", cells, low=map_search_kmh[0],
+                                         high=map_search_kmh[1], tol=max(search_tol_kmh, map_tol_kmh),
+                                         reference_kmh=reference_kmh, **pool, **side)
+axes_cols = [f"param.{a}" for a in ov.MAP_AXES]
+held = cmap_df[axes_cols + ["status", "evaluations", "held", "held_kmh", "derails_kmh", "effect",
+                            "change_vs_no_guard_rail_kmh", "change_resolution_kmh"]].rename(
+    columns={"held_kmh": "highest speed held [km/h]", "derails_kmh": "lowest derailed [km/h]",
+             "effect": "effect on the critical speed", "change_vs_no_guard_rail_kmh": "change vs no guard rail [km/h]",
+             "change_resolution_kmh": "change resolution +- [km/h]"})
+report.save_table(held, "containment_map")
+print(f"{len(cells)} guard-rail geometries, {len(cmap_sweep.results())} runs, {cmap_sweep.wall_time_s:.0f} s; "
+      f"one car without a guard rail survives {reference_kmh[0]:.2f} and derails at {reference_kmh[1]:.2f} km/h")
+for head, h in held.groupby("param.guard_rail_head", sort=False):
+    eff = h["effect on the critical speed"].value_counts()
+    best = h.loc[h["highest speed held [km/h]"].fillna(-np.inf).idxmax()]
+    print(f"'{head}' head, {len(h)} geometries: raises the critical speed in {eff.get('raises', 0)}, lowers it "
+          f"in {eff.get('lowers', 0)}, no change within the brackets in {eff.get('none within the brackets', 0)}; "
+          f"best: L_gb {best['param.L_gb_mm']:g} mm, H_gt {best['param.H_gt_mm']:g} mm, "
+          f"K_gr {best['param.K_gr_MN_per_m']:g} MN/m holds {best['held']} km/h")
 held
 
 # %% tags=["nbval-ignore-output"]
-if guard_ok and len(held) > 1:
+if len(held) > 1:
     heads = list(dict.fromkeys(held["param.guard_rail_head"]))
     fig, axes = plt.subplots(2, len(heads), figsize=(6 * len(heads), 8), squeeze=False)
     val = "highest speed held [km/h]"
@@ -453,7 +435,7 @@ def bracket_row(label, one, five):
 
 
 check_rows = [bracket_row("no guard rail", reference_kmh, (v_ok, v_bad) if n_cars == 5 else (np.nan, np.nan))]
-if guard_ok and map_five_car_cells:
+if map_five_car_cells:
     five, five_sweep = ov.containment_map(work / "containment_five_cars", list(map_five_car_cells),
                                           low=map_search_kmh[0], high=map_search_kmh[1],
                                           tol=max(search_tol_kmh, map_tol_kmh), **pool, **base)
@@ -507,9 +489,9 @@ import ipywidgets as widgets
 
 def explore(speed_kmh=paper_overspeed_kmh, guard_rail=True, L_gb_mm=L_gb_small_mm, H_gt_mm=H_gt_mm,
             guard_rail_head="box"):
-    r = ov.OVERTURNING(n_cars=1, track=track, duration_s=duration_s, speed_kmh=speed_kmh,
-                       guard_rail=bool(guard_rail and guard_ok), L_gb_mm=L_gb_mm, H_gt_mm=H_gt_mm,
-                       guard_rail_head=guard_rail_head)
+    r = ov.OVERTURNING_GUARD_RAIL(n_cars=1, track=track, duration_s=duration_s, speed_kmh=speed_kmh,
+                                  guard_rail=bool(guard_rail), L_gb_mm=L_gb_mm, H_gt_mm=H_gt_mm,
+                                  guard_rail_head=guard_rail_head)
     fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
     ch = r.channels
     for w in ("11", "21", "31", "41"):

@@ -1,5 +1,6 @@
 """Axle journal failure: the elements it switches and adds behave as KTH sec. 2.1.1 states, and the Tierp check
-(issue 5): a loose restriction lets the leading wheelset derail toward the low rail, a tight one does not."""
+(issue 5; the runs of workbench.studies.x2000_guidance): a loose restriction lets the leading wheelset derail
+toward the low rail, a tight one does not. The study's own tests are tests/studies/test_x2000_guidance.py."""
 
 from __future__ import annotations
 
@@ -7,8 +8,8 @@ import numpy as np
 import pytest
 
 from workbench.failures import AxleJournalFailure
-from workbench.failures import tierp
 from workbench.solve import run
+from workbench.studies import x2000_guidance as tierp
 from workbench.vehicle import load_vehicle
 from workbench.vehicle.assemble import build_vehicle, vehicle_channels
 
@@ -131,21 +132,3 @@ def test_failure_run_closes_its_energy_balance(loose, tight):
         # removing the preloaded primary is booked as event energy; what remains is the contact table's
         # geometric error (wheel_rail docstring): measured 1.3 kJ (loose) and 6 J (tight) of 116 MJ
         assert np.max(np.abs(bal - bal[0])) < 1e-4 * ke
-
-
-def test_loose_restriction_derails_on_the_flexible_track_too():
-    # the KTH model's moving track piece (build_vehicle track="flexible"): the same mechanism
-    summary, _ch = tierp.run_tierp(LOOSE, 0.05, mu_at=MU_AT, location="curve", t_fail_s=T_FAIL, t_end_s=T_END,
-                                   track="flexible")
-    assert summary["leading_toward_low_rail"] and summary["wheel"] == "12", summary
-
-
-def test_tierp_scenario_returns_its_declared_metrics_at_tfp1():
-    from workbench.studies.scenarios import check_result, resolve
-
-    scenario = resolve("workbench.failures.tierp:TIERP_AJF")
-    params = {name: spec.default for name, spec in scenario.parameters.items()}
-    params["play_vertical_m"] = TIGHT
-    summary, nonfinite = check_result(scenario, scenario.run(params))
-    # KTH Tfp1, 25 m before the transition, run into the circle: the tight restriction keeps the wheels on
-    assert summary["derailed"] is False and summary["time_s"] is None and nonfinite == []

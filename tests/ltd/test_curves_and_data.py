@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from workbench.ltd import DraftGearCurve, load_scenario, load_train, series
-from workbench.ltd.freight import pack_couplings
+from workbench.ltd.model import pack_couplings
 from workbench.params import ParameterError, Source
 
 ROOT = Path(__file__).resolve().parents[2]

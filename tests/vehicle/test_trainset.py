@@ -297,7 +297,7 @@ def test_a_linearised_gap_keeps_the_preload_on_the_secant_buffers():
 
 
 def test_a_template_override_replaces_every_vehicle_of_that_template_and_unknown_names_are_refused():
-    from workbench.studies.overturning import vehicle_template
+    from workbench.studies.overturning_guard_rail import vehicle_template
     from workbench.vehicle.templates import load_vehicle
 
     base = load_vehicle("australian_passenger_car")

@@ -7,7 +7,8 @@
 ``FastenerFailure``     consecutive failed fasteners: the flexible track's local lateral stiffness drops
 ``InitialOffsets``      lateral offsets and yaw of bodies in the track frame, applied to a System's state;
 ``WheelFlangeOnRail``   the KTH WFOR preset (Table 3)
-``tierp``               the X2000 Tierp axle-journal-failure check (alignment, one run, bisection over the play)
+
+The X2000 Tierp axle-journal-failure check built on them is the study :mod:`workbench.studies.x2000_guidance`.
 
 Usage::
 

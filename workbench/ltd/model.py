@@ -400,5 +400,28 @@ def deceleration_steady_forces(n: int, mass: float, brake_force: float) -> np.nd
     return mass * a * (n - i)
 
 
+def pack_couplings(train: Train, pack: int, inside: str = "drawbar") -> tuple[int, int]:
+    """Numbers (1-based) of the couplings in front of and behind the ``pack``-th drawbar-coupled unit.
+
+    A pack is a maximal run of vehicles joined by couplings of type ``inside``;
+    packs are counted from the front, starting at 1.
+    """
+    runs, start = [], None
+    kinds = [c.kind.name for c in train.couplings]
+    for j, k in enumerate(kinds + [None]):
+        if k == inside and start is None:
+            start = j
+        elif k != inside and start is not None:
+            runs.append((start, j))  # couplings start..j-1 inside: vehicles start..j (0-based)
+            start = None
+    if not 1 <= pack <= len(runs):
+        raise ParameterError("pack", pack, f"in 1..{len(runs)} (packs of {inside!r} couplings in this train)")
+    first_vehicle, last_vehicle = runs[pack - 1][0], runs[pack - 1][1]
+    if first_vehicle == 0 or last_vehicle == train.n - 1:
+        raise ParameterError("pack", pack, "a pack with a coupling in front and behind")
+    # coupling j (1-based) joins vehicles j and j + 1 (1-based)
+    return first_vehicle, last_vehicle + 1
+
+
 __all__ = ["G", "DavisResistance", "VehicleType", "CouplingType", "Coupling", "Train", "Route", "Controls",
-           "grade_force", "curve_resistance", "deceleration_steady_forces"]
+           "grade_force", "curve_resistance", "deceleration_steady_forces", "pack_couplings"]

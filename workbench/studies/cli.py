@@ -1,11 +1,19 @@
-"""``workbench sweep``: run a grid sweep of a scenario from the command line.
+"""``workbench run`` and ``workbench sweep``: one case, or a grid sweep, of a scenario from the command line.
 
 ::
+
+    workbench run vehicle_curve --param speed_kmh=120 --param radius_m=400 [--json] [--out FILE.parquet]
 
     workbench sweep impact_drop --grid e=0.3,0.5,0.7 --grid damping=flores,lankarani_nikravesh \\
         --param mass_kg=20 --out results/impact [--workers 2 | --serial | --cluster tcp://host:8786] [--no-progress]
 
-Grid values are comma-separated, or ``start:stop:num`` for ``num`` evenly spaced
+``run`` prints the summary (one ``key = value`` line each, or one JSON
+object with ``--json``) and writes the channels to a parquet (or ``.csv``)
+file with ``--out``; an unknown scenario (the message names the registered
+ones), an unknown parameter or a bad value prints one line naming it and
+exits with status 2.
+
+``sweep``: grid values are comma-separated, or ``start:stop:num`` for ``num`` evenly spaced
 values from start to stop inclusive (float and int parameters). Values are read
 by the parameter's kind (float, int, bool: true/false, str). Prints a JSON
 summary (cases, done, failed with the failed cases, skipped, wall time) on stdout.
@@ -17,9 +25,54 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
-__all__ = ["add_sweep_parser", "cmd_sweep", "main"]
+__all__ = ["add_run_parser", "cmd_run", "add_sweep_parser", "cmd_sweep", "main"]
+
+
+def add_run_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``run`` command to the ``workbench`` sub-command parsers; returns its parser."""
+    p = subparsers.add_parser("run", help="run one case of a scenario and print its summary",
+                              description="Run one case of a registered scenario (e.g. vehicle_curve).")
+    p.add_argument("scenario", help="scenario name (workbench.studies.scenarios registry: a study key)")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="parameter (repeatable)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--out", metavar="FILE", help="write the channels to FILE (.parquet or .csv)")
+    p.set_defaults(func=cmd_run)
+    return p
+
+
+def cmd_run(args) -> int:
+    """Run the one case the parsed arguments describe; print its summary, write its channels."""
+    from ..params import ParameterError
+    from . import scenarios
+
+    try:
+        sc = scenarios.get(args.scenario)
+        params = {}
+        for item in args.param:
+            key, sep, text = item.partition("=")
+            if not sep:
+                raise ParameterError("--param", item, "KEY=VALUE")
+            sc.check_names([key])
+            params[key] = sc.parameters[key].parse(key, text)
+        result = sc(**params)
+    except (ParameterError, KeyError, NotImplementedError) as exc:
+        print(f"workbench run: {exc}", file=sys.stderr)
+        return 2
+    summary = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in result.summary.items()}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        for k, v in summary.items():
+            print(f"{k} = {v}")
+    if args.out and result.channels is not None:
+        if args.out.endswith(".csv"):
+            result.channels.to_csv(args.out, index=False)
+        else:
+            result.channels.to_parquet(args.out)
+    return 0
 
 
 def add_sweep_parser(subparsers) -> argparse.ArgumentParser:
@@ -111,9 +164,10 @@ def cmd_sweep(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m workbench.studies.cli sweep ...`` (the same as ``workbench sweep ...``)."""
+    """``python -m workbench.studies.cli run|sweep ...`` (the same as ``workbench run|sweep ...``)."""
     parser = argparse.ArgumentParser(prog="workbench")
     sub = parser.add_subparsers(dest="command", required=True)
+    add_run_parser(sub)
     add_sweep_parser(sub)
     args = parser.parse_args(argv)
     return args.func(args)

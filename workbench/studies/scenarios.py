@@ -11,8 +11,13 @@ carry their unit (``max_force_N``, ``contact_time_s``; dimensionless metrics
 are declared with unit ``-`` in ``Scenario.metrics``). Channels are time
 histories, one column per channel, names with units as well.
 
-The vehicle engine (``workbench run <scenario>``) plugs in here: each of its
-scenarios is a :class:`Scenario` registered under its study name.
+Each study is a module ``workbench.studies.<key>`` (``vehicle_curve``,
+``x2000_guidance``, ``overturning_guard_rail``, ...) that registers its
+scenario under its key, the same key as its ``notebooks/`` and ``data/``
+folders; ``workbench run <key>`` runs one case. The registry finds them by
+importing every public module of the ``workbench.studies`` package when it
+is first asked (:func:`names`, :func:`get`); it knows no module of another
+layer.
 
 Scenarios are found by registered name (:func:`get`) or, for one defined
 outside the registry (a test module, a user package), by a
@@ -25,6 +30,7 @@ from __future__ import annotations
 import importlib
 import math
 import numbers
+import pkgutil
 import re
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -44,8 +50,8 @@ RESERVED_COLUMNS = frozenset({
 })
 PARAM_PREFIX = "param."
 
-# Scenarios shipped with the workbench, registered when the registry is first asked.
-_BUILTIN_MODULES = ("workbench.studies.impact_drop", "workbench.vehicle.scenarios", "workbench.studies.overturning")
+# Scenario keys that were renamed: an old key gets an error that names the new one (never an alias).
+RENAMED = MappingProxyType({"overturning": "overturning_guard_rail", "x2000_tierp_ajf": "x2000_guidance"})
 _REGISTRY: dict[str, "Scenario"] = {}
 _builtins_loaded = False
 
@@ -335,11 +341,19 @@ def check_result(scenario: Scenario, result) -> tuple[dict, list[str]]:
     return summary, nonfinite
 
 
+def study_modules() -> list[str]:
+    """Names of the modules of the ``workbench.studies`` package (public ones: not starting with ``_``)."""
+    package = importlib.import_module(__package__)
+    return sorted(f"{__package__}.{m.name}" for m in pkgutil.iter_modules(package.__path__)
+                  if not m.name.startswith("_"))
+
+
 def _load_builtins() -> None:
+    """Import every study module once, so that each registers its scenario."""
     global _builtins_loaded
     if not _builtins_loaded:
         _builtins_loaded = True
-        for module in _BUILTIN_MODULES:
+        for module in study_modules():
             importlib.import_module(module)
 
 
@@ -369,7 +383,8 @@ def get(name: str) -> Scenario:
     try:
         return _REGISTRY[name]
     except KeyError:
-        raise UnknownScenario(f"no scenario {name!r}; registered: {', '.join(names()) or '(none)'}; "
+        renamed = f" (renamed: the key is now {RENAMED[name]!r})" if name in RENAMED else ""
+        raise UnknownScenario(f"no scenario {name!r}{renamed}; registered: {', '.join(names()) or '(none)'}; "
                               "or give a 'package.module:attribute' reference") from None
 
 

@@ -1,4 +1,4 @@
-"""Scenario ``vehicle_curve``: one conventional vehicle from tangent track through a transition into a curve.
+"""Study ``vehicle_curve``: one conventional vehicle from tangent track through a transition into a curve.
 
 Track: 50 m tangent, a clothoid transition of ``transition_m`` with linear cant,
 then the circular curve (radius ``radius_m``, cant ``cant_m``, left-hand; a
@@ -20,8 +20,13 @@ from __future__ import annotations
 import time
 
 from ..criteria import derailed
-from ..studies.scenarios import ParameterSpec, Scenario, ScenarioResult, register
+from ..params import ParameterError
+from ..solve import run as run_system
 from ..track import Alignment, Curve, RailSetup, Tangent, Transition
+from ..vehicle.assemble import build_vehicle, vehicle_channels
+from ..vehicle.setup import RunSetup
+from ..vehicle.templates import load_vehicle
+from .scenarios import ParameterSpec, Scenario, ScenarioResult, register
 
 #: flange height of S1002 [m] (criteria layer: "flange heights 28 mm S1002"), the rise limit of the summary
 FLANGE_HEIGHT = 0.028
@@ -34,7 +39,9 @@ PARAMETERS = {
     "speed_kmh": ParameterSpec(100.0, "km/h", low=1.0, high=400.0, doc="running speed"),
     "duration_s": ParameterSpec(6.0, "s", low=0.01, high=600.0, doc="simulated time"),
     "friction": ParameterSpec(0.3, "-", low=0.0, high=1.0, doc="wheel-rail friction, both wheels"),
-    "track": ParameterSpec("rigid", "", kind="str", choices=("rigid", "flexible"), doc="track model: rigid rails, or a moving track piece per wheelset (data/track/standard_ballasted.toml)"),
+    "track": ParameterSpec("rigid", "", kind="str", choices=("rigid", "flexible"),
+                           doc="track model: rigid rails, or a moving track piece per wheelset "
+                               "(data/track/standard_ballasted.toml)"),
     "creep_model": ParameterSpec("polach", "", kind="str",
                                  choices=("polach", "kalker_linear", "shen_hedrick_elkins", "fastsim"),
                                  doc="creep force law"),
@@ -58,24 +65,20 @@ METRICS = {
 
 def run(params: dict) -> ScenarioResult:
     """One case; ``params`` as in :data:`PARAMETERS`."""
-    from ..solve import run as run_system
-    from .assemble import build_vehicle, vehicle_channels
-    from .templates import load_vehicle
-
     t0 = time.perf_counter()
     tpl = load_vehicle(params["vehicle"])
     R = params["radius_m"]
     if not abs(R) >= 100.0:
-        from ..params import ParameterError
         raise ParameterError("radius_m", R, "|R| >= 100 m", "m")
     kappa = 1.0 / R
     h = params["cant_m"]
     L = params["transition_m"]
     V = params["speed_kmh"] / 3.6
-    track = Alignment([Tangent(50.0), Transition(L, 0.0, kappa, 0.0, h), Curve(max(100.0, V * params["duration_s"] + 100.0), R, h)],
+    track = Alignment([Tangent(50.0), Transition(L, 0.0, kappa, 0.0, h),
+                       Curve(max(100.0, V * params["duration_s"] + 100.0), R, h)],
                       rails=RailSetup(gauge=tpl.geometry.track_gauge))
-    system, names = build_vehicle(tpl, track, s0=30.0, speed=V, track=params["track"], friction=params["friction"],
-                                  creep_model=params["creep_model"])
+    setup = RunSetup(speed=V, track=params["track"], friction=params["friction"], creep_model=params["creep_model"])
+    system, names = build_vehicle(tpl, track, setup, s0=30.0)
     res = run_system(system, params["duration_s"], output_rate_hz=200.0)
     ch = vehicle_channels(res.channels, names)
     Y = [ch[f"wheel_{w}_Y_N"].abs().max() for w in _WHEELS]
@@ -96,5 +99,5 @@ def run(params: dict) -> ScenarioResult:
 
 VEHICLE_CURVE = register(Scenario(
     name="vehicle_curve", parameters=PARAMETERS, run=run, metrics=METRICS,
-    doc="one conventional vehicle through a transition into a curve (workbench.vehicle.assemble)",
+    doc="one conventional vehicle through a transition into a curve (workbench.vehicle.assemble.build_vehicle)",
 ))

@@ -1,4 +1,4 @@
-"""Scenario ``overturning``: a passenger train overturning on a sharp curve, and the guard rail that holds it.
+"""Study ``overturning_guard_rail``: a passenger train overturning on a sharp curve, and the guard rail that holds it.
 
 The study of Sun (2018), "Mitigating train derailments due to sharp curve and
 overspeed", Front. Mech. Eng. 4:8 (``shared/papers/overturning-guard-rail-sharp-curve.txt``,
@@ -95,8 +95,19 @@ import time
 import numpy as np
 import pandas as pd
 
+from ..criteria import derailed as derailed_at
 from ..params import ParameterError
-from .scenarios import ParameterSpec, Scenario, ScenarioResult, register
+from ..solve import SystemBuilder
+from ..solve import run as run_system
+from ..solve.run import DivergenceError
+from ..track import Alignment, Curve, RailSetup, Tangent, Transition
+from ..vehicle import trainset as _ts
+from ..vehicle.assemble import build_vehicle
+from ..vehicle.setup import RunSetup
+from ..vehicle.templates import load_vehicle
+from .scenarios import Divergence, ParameterSpec, Scenario, ScenarioResult, register
+from .spaces import Bisection, Cases
+from .sweep import run_sweep
 
 #: vehicle, trainset and guard-rail parameter sets (data/)
 VEHICLE = "australian_passenger_car"
@@ -126,8 +137,6 @@ LOW_WHEELS = tuple(w for w in WHEELS if w.endswith("1"))
 
 
 def _template_defaults():
-    from ..vehicle.templates import load_vehicle
-
     t = load_vehicle(VEHICLE)
     return t.carbody.cg_height, t.secondary.roll_stiffness
 
@@ -186,26 +195,6 @@ METRICS = {
 }
 
 
-def availability() -> dict:
-    """Which optional parts exist in this tree: ``{"trainset": bool, "guard_rail": bool}``."""
-    out = {}
-    try:
-        from ..vehicle import trainset as _ts
-
-        out["trainset"] = TRAINSET in _ts.available_trainsets()
-    except ImportError:
-        out["trainset"] = False
-    try:
-        from ..contact import obstacles as _ob
-        from ..solve import SystemBuilder
-
-        out["guard_rail"] = (hasattr(_ob, "load_guard_rail_parameters")
-                             and hasattr(SystemBuilder, "add_obstacle_contact"))
-    except ImportError:
-        out["guard_rail"] = False
-    return out
-
-
 def vehicle_template(carbody_cg_height_m: float | None = None,
                      secondary_roll_stiffness_N_m_per_rad: float | None = None):
     """The car's template with the sensitivity overrides applied (None: the file's value).
@@ -213,8 +202,6 @@ def vehicle_template(carbody_cg_height_m: float | None = None,
     The roll stiffness override changes the anti-roll bar only (the springs' part, ``2 k_z b_s^2``, is the
     paper's secondary stiffness); it must be at least the springs' part.
     """
-    from ..vehicle.templates import load_vehicle
-
     t = load_vehicle(VEHICLE)
     if carbody_cg_height_m is not None and carbody_cg_height_m != t.carbody.cg_height:
         t = dataclasses.replace(t, carbody=dataclasses.replace(t.carbody, cg_height=float(carbody_cg_height_m)))
@@ -236,8 +223,6 @@ def alignment(duration_s: float, speed_m_s: float, lead_length_m: float, gauge: 
 
     Returns (Alignment, s of the transition start [m]).
     """
-    from ..track import Alignment, Curve, RailSetup, Tangent, Transition
-
     tangent = lead_length_m + LEAD_IN_M
     curve = max(100.0, speed_m_s * duration_s + 50.0)
     track = Alignment([Tangent(tangent), Transition(TRANSITION_M, 0.0, 1.0 / RADIUS_M, 0.0, CANT_M),
@@ -247,40 +232,29 @@ def alignment(duration_s: float, speed_m_s: float, lead_length_m: float, gauge: 
 
 def build(params: dict):
     """The System of one case and what the summary needs: (system, info dict)."""
-    from ..solve import SystemBuilder
-    from ..vehicle.assemble import build_vehicle
-
     p = params
     n_cars = p["n_cars"]
     if n_cars not in (1, 5):
         raise ParameterError("n_cars", n_cars, "1 or 5")
-    have = availability()
-    if n_cars == 5 and not have["trainset"]:
-        raise NotImplementedError(f"n_cars = 5 needs workbench.vehicle.trainset and data/trainsets/{TRAINSET}.toml")
-    if p["guard_rail"] and not have["guard_rail"]:
-        raise NotImplementedError("guard_rail = true needs workbench.contact.obstacles.load_guard_rail_parameters "
-                                  "and SystemBuilder.add_obstacle_contact")
     tpl = vehicle_template(p["carbody_cg_height_m"], p["secondary_roll_stiffness_MNm_per_rad"] * 1e6)
     geo = tpl.geometry
     V = p["speed_kmh"] / 3.6
     semi = geo.semi_bogie_centre_distance + geo.semi_wheelbase          # centre to the leading wheelset [m]
-    opts = dict(track=p["track"], friction=p["friction"], creep_model=p["creep_model"])
+    setup = RunSetup(speed=V, track=p["track"], friction=p["friction"], creep_model=p["creep_model"])
     if n_cars == 5:
-        from ..vehicle import trainset as _ts
-
         ts = _ts.load_trainset(TRAINSET)
         rel = _ts.placement(ts, 0.0)                 # centres relative to the leading car's [m]
         lead_length = 2.0 * semi - rel[-1] + TAIL_M     # leading wheelset to the rear one, and a margin
         track, s_tr = alignment(p["duration_s"], V, lead_length, geo.track_gauge)
         s0 = s_tr - LEAD_IN_M - semi
-        b, tn = _ts.build_trainset(ts, track, s0=s0, speed=V, build=False, templates={VEHICLE: tpl}, **opts)
+        b, tn = _ts.build_trainset(ts, track, setup, s0=s0, build=False, templates={VEHICLE: tpl})
         cars = list(tn.vehicles)
         prefixes = [f"{name}_" for name in tn.vehicle_names]
     else:
         track, s_tr = alignment(p["duration_s"], V, 2.0 * semi + TAIL_M, geo.track_gauge)
         s0 = s_tr - LEAD_IN_M - semi
         b = SystemBuilder(track)
-        _b, names = build_vehicle(tpl, track, s0=s0, speed=V, builder=b, build=False, **opts)
+        _b, names = build_vehicle(tpl, track, setup, s0=s0, builder=b, build=False)
         cars, prefixes = [names], [""]
     guard = {}
     C_H = None
@@ -315,8 +289,6 @@ def _criteria_channels(channels: pd.DataFrame, cars) -> pd.DataFrame:
 
 def _first_derailment(ch: pd.DataFrame, prefixes, limit: float) -> tuple | None:
     """(time [s], '<car>:<wheel>') of the first wheel to rise by ``limit`` [m], or None."""
-    from ..criteria import derailed as derailed_at
-
     first = None
     for ci, pre in enumerate(prefixes):
         d = derailed_at(ch, list(WHEELS), rule="rise", flange_height_m=limit,
@@ -335,10 +307,6 @@ def _run_chunks(system, info, duration_s: float, stop: bool):
     no impact damping, c = 0, so the slots do not change its force). A run that diverges after the
     derailment keeps what it computed; one that diverges before raises :class:`Divergence`.
     """
-    from ..solve import run as run_system
-    from ..solve.run import DivergenceError
-    from .scenarios import Divergence
-
     parts, state, t_done, wall = [], None, 0.0, 0.0
     first = None
     while t_done < duration_s - 1e-9:
@@ -413,8 +381,8 @@ def guard_rail_hertz_constant() -> float:
     return float(_ob.load_guard_rail_parameters(GUARD_RAIL).hertz().C_H)
 
 
-OVERTURNING = register(Scenario(
-    name="overturning", parameters=PARAMETERS, run=run, metrics=METRICS,
+OVERTURNING_GUARD_RAIL = register(Scenario(
+    name="overturning_guard_rail", parameters=PARAMETERS, run=run, metrics=METRICS,
     doc="passenger train (1 or 5 cars) overturning on an R 200 m curve with 140 mm cant; optional guard rail",
 ))
 
@@ -449,11 +417,8 @@ def critical_speed(out, *, low: float = 110.0, high: float = 130.0, tol: float =
         ``high_case_id`` (their stored channels: :func:`workbench.studies.load_channels`), the outer
         parameters as ``param.<name>``; and the sweep's record.
     """
-    from .spaces import Bisection
-    from .sweep import run_sweep
-
     space = Bisection("speed_kmh", low, high, tol, metric="derailed", outer=outer)
-    res = run_sweep(OVERTURNING, space, out, fixed=fixed, executor=executor, workers=workers, progress=progress)
+    res = run_sweep(OVERTURNING_GUARD_RAIL, space, out, fixed=fixed, executor=executor, workers=workers, progress=progress)
     return res.thresholds, res
 
 
@@ -570,8 +535,6 @@ def containment_map(out, cells, *, low: float = 110.0, high: float = 160.0, tol:
     Returns (table: one row per cell, the cell's parameters as ``param.<name>``, the search's columns and
     those of :func:`held_speeds`; the sweep's record).
     """
-    from .spaces import Cases
-
     if "guard_rail" in fixed and not fixed["guard_rail"]:
         raise ParameterError("guard_rail", fixed["guard_rail"], "True (a containment map has a guard rail)")
     fixed = {**fixed, "guard_rail": True}

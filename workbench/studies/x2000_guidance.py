@@ -1,4 +1,5 @@
-r"""The Tierp check: an axle journal failure on an X2000 power car in the Tierp curve (issue 5, KTH sec. 2.1).
+r"""Study ``x2000_guidance`` (KTH X2000 guidance mechanisms); its first case, the Tierp check: an axle journal
+failure on an X2000 power car in the Tierp curve (issue 5, KTH sec. 2.1).
 
 ::
 
@@ -74,13 +75,16 @@ from .. import params as _p
 from ..contact.geometry import ContactGeometry
 from ..criteria import derailment_flags
 from ..criteria.limits import LIMITS
+from ..failures import AxleJournalFailure
 from ..solve import run
 from ..solve.run import DivergenceError
-from ..studies import ParameterSpec, Scenario, ScenarioResult
 from ..track import Alignment, Curve, RailSetup, Tangent, Transition
 from ..vehicle import load_vehicle
-from ..vehicle.assemble import TABLE_SHIFT, build_vehicle, vehicle_channels
-from .axle_journal import AxleJournalFailure
+from ..vehicle.assemble import build_vehicle
+from ..vehicle.names import vehicle_channels
+from ..vehicle.placement import TABLE_SHIFT
+from ..vehicle.setup import RunSetup
+from .scenarios import ParameterSpec, Scenario, ScenarioResult, register
 
 #: KTH Table 1 (Tierp): signed radius [m] (right-hand curve: the failed left wheel is the high one)
 RADIUS = -1805.0
@@ -162,7 +166,7 @@ def run_tierp(play_vertical_m: float, play_longitudinal_m: float = 0.05, *, mu: 
         s0 = s_fail - SETTLE_DISTANCE - (a - w)
         failure = dict(at_s=s_fail)
         t_end = (s_circle + RUN_INTO_CURVE - (s0 + a + w)) / SPEED if t_end_s is None else t_end_s
-    builder, names = build_vehicle(tpl, al, s0=s0, speed=SPEED, friction=mu, track=track, build=False)
+    builder, names = build_vehicle(tpl, al, RunSetup(speed=SPEED, friction=mu, track=track), s0=s0, build=False)
     AxleJournalFailure(axle=2, side="left", play_vertical_m=play_vertical_m, play_longitudinal_m=play_longitudinal_m,
                        mu_at=mu_at, **failure).apply(builder, names, tpl)
     system = builder.build()
@@ -224,8 +228,8 @@ def _scenario_run(params) -> ScenarioResult:
                            for k in keep})
 
 
-#: the Tierp check as a sweep scenario (``workbench.studies``), e.g. a Bisection over play_vertical_m
-TIERP_AJF = Scenario("x2000_tierp_ajf", {
+#: the study's scenario (``workbench run x2000_guidance``): the Tierp check, e.g. a Bisection over play_vertical_m
+X2000_GUIDANCE = register(Scenario("x2000_guidance", {
     "play_vertical_m": ParameterSpec(0.05, "m", low=0.0, high=0.2, doc="dz_t, KTH sec. 2.1.1 (plausible 40-60 mm)"),
     "play_longitudinal_m": ParameterSpec(0.05, "m", low=0.0, high=0.2, doc="dx_t (plausible 40-50 mm)"),
     "mu": ParameterSpec(0.4, "-", low=0.0, high=1.0, doc="wheel-rail friction (Tierp: 0.3-0.5 tested)"),
@@ -237,7 +241,7 @@ TIERP_AJF = Scenario("x2000_tierp_ajf", {
     "[-] wheelset 1 derailed over the low rail", "wheel": "[-] first derailed wheel id", "time_s": "[s] when",
     "position_m": "[m] vehicle centre then", "lateral_m": "[m] that wheelset's lateral displacement then",
     "diverged": "[-] the run stopped early", "min_lateral_1_m": "[m] wheelset 1", "max_rise_12_m": "[m]",
-    "max_rise_21_m": "[m]"})
+    "max_rise_21_m": "[m]"}))
 
 
 def play_thresholds(play_longitudinal_m: float = 0.05, *, mu: float = 0.4, mu_at: float = 0.1,

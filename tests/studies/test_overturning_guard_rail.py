@@ -1,4 +1,4 @@
-"""The ``overturning`` scenario (workbench/studies/overturning.py): parameters, summary, CLI.
+"""The ``overturning_guard_rail`` scenario (workbench/studies/overturning_guard_rail.py): parameters, summary, CLI.
 
 Short runs only (one car, rigid track, a fraction of a second on the tangent before the transition); the
 study itself runs in notebooks/overturning_guard_rail/.
@@ -12,14 +12,14 @@ import pytest
 
 from workbench import studies
 from workbench.params import ParameterError
-from workbench.studies import overturning as ov
+from workbench.studies import overturning_guard_rail as ov
 
 SHORT = dict(n_cars=1, track="rigid", duration_s=0.3, speed_kmh=100.0)
 
 
 def test_registered_with_declared_metrics():
-    sc = studies.get("overturning")
-    assert sc is ov.OVERTURNING
+    sc = studies.get("overturning_guard_rail")
+    assert sc is ov.OVERTURNING_GUARD_RAIL
     # every metric states its unit in brackets, or is a text / id
     for name, doc in sc.metrics.items():
         assert doc.startswith("[") or name == "derailed_wheel", name
@@ -29,17 +29,17 @@ def test_registered_with_declared_metrics():
                                         ("n_cars", 0), ("track", "floating"), ("guard_rail", 1)])
 def test_bad_values_name_the_parameter(key, value):
     with pytest.raises(ParameterError, match=re.escape(key)):
-        ov.OVERTURNING.resolve({key: value})
+        ov.OVERTURNING_GUARD_RAIL.resolve({key: value})
 
 
 def test_unknown_parameter_lists_the_known_ones():
     with pytest.raises(studies.UnknownParameter, match="speed_kmh"):
-        ov.OVERTURNING.resolve({"speed": 119.0})
+        ov.OVERTURNING_GUARD_RAIL.resolve({"speed": 119.0})
 
 
 def test_three_cars_and_a_roll_stiffness_below_the_springs_are_refused():
     with pytest.raises(ParameterError, match="n_cars"):
-        ov.OVERTURNING(n_cars=3, duration_s=0.1)
+        ov.OVERTURNING_GUARD_RAIL(n_cars=3, duration_s=0.1)
     # the springs alone give 2 k_z b_s^2 = 2 x 350 kN/m x (1 m)^2 = 0.7 MN m/rad per bogie (template)
     with pytest.raises(ParameterError, match="secondary_roll_stiffness"):
         ov.vehicle_template(secondary_roll_stiffness_N_m_per_rad=0.5e6)
@@ -53,7 +53,7 @@ def test_overrides_change_only_what_they_name():
 
 
 def test_short_run_summary_and_static_loads():
-    res = ov.OVERTURNING(**SHORT)
+    res = ov.OVERTURNING_GUARD_RAIL(**SHORT)
     s = res.summary
     assert set(s) == set(ov.METRICS)
     assert s["derailed"] is False and s["derailed_time_s"] is None and s["derailed_wheel"] == ""
@@ -72,7 +72,7 @@ def test_short_run_summary_and_static_loads():
 
 
 def test_guard_rail_run_reports_forces_and_channels():
-    res = ov.OVERTURNING(**SHORT, guard_rail=True)
+    res = ov.OVERTURNING_GUARD_RAIL(**SHORT, guard_rail=True)
     s = res.summary
     # on the tangent a centred wheelset is L_gb = 10 mm from the head: no contact, a force of zero
     assert all(s[f"max_guard_rail_force_y_{w}_N"] == 0.0 for w in ov.LOW_WHEELS)
@@ -83,12 +83,23 @@ def test_guard_rail_run_reports_forces_and_channels():
 def test_cli_prints_the_summary_as_json(capsys):
     from workbench.cli import main
 
-    args = ["run", "overturning", "--json"] + [f"--param={k}={v}" for k, v in SHORT.items()]
+    args = ["run", "overturning_guard_rail", "--json"] + [f"--param={k}={v}" for k, v in SHORT.items()]
     assert main(args) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["derailed"] is False and set(summary) == set(ov.METRICS)
-    assert main(["run", "overturning", "--param", "speed_kmh=fast"]) == 2
+    assert main(["run", "overturning_guard_rail", "--param", "speed_kmh=fast"]) == 2
     assert "speed_kmh" in capsys.readouterr().err
+
+
+def test_the_old_key_is_an_error_that_names_the_new_and_the_known_keys(capsys):
+    from workbench.cli import main
+
+    assert main(["run", "overturning"] + [f"--param={k}={v}" for k, v in SHORT.items()]) == 2
+    err = capsys.readouterr().err
+    assert "no scenario 'overturning'" in err and "now 'overturning_guard_rail'" in err
+    assert "registered: " in err and "vehicle_curve" in err
+    with pytest.raises(studies.UnknownScenario, match="overturning_guard_rail"):
+        studies.get("overturning")
 
 
 def test_containment_cells_are_two_planes_through_the_paper_rail_once_each():

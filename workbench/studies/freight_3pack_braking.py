@@ -1,4 +1,5 @@
-"""Freight study part 1: dynamic braking of 2 x SS4 + 105 empty C80 (freight paper sec. 4.1, Fig. 12).
+"""Study ``freight_3pack_braking``, part 1: dynamic braking of 2 x SS4 + 105 empty C80 (freight paper sec. 4.1,
+Fig. 12), on the longitudinal train dynamics of :mod:`workbench.ltd`.
 
 ``run()`` simulates the scenario in ``data/freight_3pack_braking/`` and
 returns speed and every coupling force in time; ``compare_with_paper(result)``
@@ -14,10 +15,9 @@ import tomllib
 import numpy as np
 import pandas as pd
 
-from ..params import ParameterError
-from .data import DATA_DIR, Scenario, load_scenario
-from .integrate import LtdResult, simulate
-from .model import Train
+from ..ltd.data import DATA_DIR, Scenario, load_scenario
+from ..ltd.integrate import LtdResult, simulate
+from ..ltd.model import pack_couplings
 
 STUDY = "freight_3pack_braking"
 SMOOTHING_S = 0.5  # moving-average window for the fluctuation measure (removes the step-scale ripple)
@@ -52,29 +52,6 @@ def run(scenario: Scenario | None = None, **overrides) -> LtdResult:
     return simulate(sc.train, sc.route, sc.controls, initial_speed=sc.initial_speed, duration=sc.duration,
                     output_interval=sc.output_interval, force_bound=sc.force_bound,
                     head_position=sc.head_position, **sim)
-
-
-def pack_couplings(train: Train, pack: int, inside: str = "drawbar") -> tuple[int, int]:
-    """Numbers (1-based) of the couplings in front of and behind the ``pack``-th drawbar-coupled unit.
-
-    A pack is a maximal run of vehicles joined by couplings of type ``inside``;
-    packs are counted from the front, starting at 1.
-    """
-    runs, start = [], None
-    kinds = [c.kind.name for c in train.couplings]
-    for j, k in enumerate(kinds + [None]):
-        if k == inside and start is None:
-            start = j
-        elif k != inside and start is not None:
-            runs.append((start, j))  # couplings start..j-1 inside: vehicles start..j (0-based)
-            start = None
-    if not 1 <= pack <= len(runs):
-        raise ParameterError("pack", pack, f"in 1..{len(runs)} (packs of {inside!r} couplings in this train)")
-    first_vehicle, last_vehicle = runs[pack - 1][0], runs[pack - 1][1]
-    if first_vehicle == 0 or last_vehicle == train.n - 1:
-        raise ParameterError("pack", pack, "a pack with a coupling in front and behind")
-    # coupling j (1-based) joins vehicles j and j + 1 (1-based)
-    return first_vehicle, last_vehicle + 1
 
 
 def fluctuation_end(time, compression, window=SMOOTHING_S) -> float:

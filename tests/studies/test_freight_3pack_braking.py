@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from workbench.ltd import freight
+from workbench.studies import freight_3pack_braking as freight
 
 
 @pytest.fixture(scope="module")
