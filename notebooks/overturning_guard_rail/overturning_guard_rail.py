@@ -43,8 +43,9 @@
 # train rolls about the high rail; the workbench reports which wheel rose, so a flange climb would
 # show as a high-rail ("2") wheel.
 #
-# Paper values below are typed in from the paper's text (figure / section named) for the comparison
-# table only; no workbench output is taken from them, and nothing in the model is fitted to them.
+# Paper values are read from `data/overturning_guard_rail/paper_targets.toml` (figure / section named)
+# for the comparison table only; no workbench output is taken from them, and nothing in the model is
+# fitted to them.
 
 # %% tags=["parameters"]
 QUICK = None  # None: follow WORKBENCH_QUICK; True/False to force
@@ -146,14 +147,13 @@ ok = records[records["param.speed_kmh"] == v_ok].iloc[0]
 # %% tags=["nbval-ignore-output"]
 ch_ok = studies.load_channels(crit_sweep.out, row["low_case_id"])
 ch_bad = studies.load_channels(crit_sweep.out, row["high_case_id"])
-pre = "car_1_" if n_cars == 5 else ""
 
 
 def plot_front_bogie(ch, title, axes):
     t = ch["time_s"]
     for w, style in (("11", "C0-"), ("21", "C1-"), ("12", "C0--"), ("22", "C1--")):
-        axes[0].plot(t, ch[f"{pre}wheel_{w}_rise_m"] * 1e3, style, label=f"wheel {w}")
-        axes[1].plot(t, ch[f"{pre}wheel_{w}_Q_N"] / 1e3, style, label=f"wheel {w}")
+        axes[0].plot(t, ch[ov.wheel_channel(w, "rise_m", n_cars=n_cars)] * 1e3, style, label=f"wheel {w}")
+        axes[1].plot(t, ch[ov.wheel_channel(w, "Q_N", n_cars=n_cars)] / 1e3, style, label=f"wheel {w}")
     axes[0].axhline(ov.FLANGE_HEIGHT_M * 1e3, color="k", lw=0.8, ls=":")
     axes[0].set(ylabel="wheel rise [mm]", title=title, ylim=(-5, 3 * ov.FLANGE_HEIGHT_M * 1e3))
     axes[1].set(xlabel="time [s]", ylabel="Q [kN]")
@@ -199,11 +199,11 @@ fig, axes = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
 for col, label in enumerate(("paper L_gb", "tighter L_gb")):
     r = guard_runs[(label, True)]
     ch = r.channels
-    els = [c for c in ch.columns if c.startswith("guard_rail_car_1_ws_") and c.endswith("_force_y_N")]
-    for c in sorted(els):
-        ws = c.split("_ws_")[1].split("_")[0]
-        axes[0, col].plot(ch["time_s"], ch[c].abs() / 1e3, label=f"wheel {ws}1")
-        axes[1, col].plot(ch["time_s"], ch[f"{pre}wheel_{ws}1_rise_m"] * 1e3, label=f"wheel {ws}1")
+    for ws in range(1, 5):   # the low-rail wheels of car 1
+        force = ov.guard_rail_channel(ch, ws, "force_y_N")
+        axes[0, col].plot(ch["time_s"], ch[force].abs() / 1e3, label=f"wheel {ws}1")
+        axes[1, col].plot(ch["time_s"], ch[ov.wheel_channel(f"{ws}1", "rise_m", n_cars=n_cars)] * 1e3,
+                          label=f"wheel {ws}1")
     lgb = L_gb_mm if label == "paper L_gb" else L_gb_small_mm
     axes[0, col].set(ylabel="guard-rail lateral force [kN]",
                      title=f"{paper_overspeed_kmh:g} km/h, L_gb = {lgb:g} mm, H_gt = {H_gt_mm:g} mm")
@@ -244,12 +244,12 @@ report.save_figure(fig, "guard_rail_forces")
 # does. One car (also in full mode, to keep `make reproduce` short), the paper's overspeed.
 
 # %%
-head_runs = []
+head_runs, head_summaries = [], {}
 for head in ("line", "box"):
     for lgb in (L_gb_mm, L_gb_small_mm):
         r = ov.OVERTURNING_GUARD_RAIL(**side, speed_kmh=paper_overspeed_kmh, guard_rail=True, guard_rail_head=head,
                                       L_gb_mm=lgb, H_gt_mm=H_gt_mm, K_gr_MN_per_m=K_gr_MN_per_m)
-        sm = r.summary
+        sm = head_summaries[(head, lgb)] = r.summary
         head_runs.append({"head": head, "L_gb [mm]": lgb, "derailed": sm["derailed"],
                           "derailed at [s]": sm["derailed_time_s"],
                           "max rise wheel 11 [mm]": sm["max_rise_11_m"] * 1e3,
@@ -274,37 +274,11 @@ head_table
 # ## 4. Paper vs workbench
 
 # %%
-paper = {  # typed in from the paper's text, for comparison only
-    "critical speed, survives [km/h]": (118.0, "sec. Overturning derailment simulations, Fig. 8"),
-    "critical speed, derails [km/h]": (119.0, "Fig. 9"),
-    "derailment time at the first derailing speed [s]": (7.46, "Fig. 9F"),
-    "guard rail at the overspeed: derailed [0/1]": (0.0, "Fig. 10"),
-    "guard rail at the overspeed: max lateral force, leading low wheel [kN]": (80.0, "Fig. 11 (~80 kN, wheel 111)"),
-    "guard rail at the overspeed: max lateral force, other low wheels [kN]": (10.0, "Fig. 11 (~10 kN)"),
-    "guard rail at the overspeed, box head, L_gb 5 mm (one car): derailed [0/1]": (0.0, "Fig. 10"),
-    "guard rail at the overspeed, box head, L_gb 5 mm (one car): max lateral force, leading low wheel [kN]":
-        (80.0, "Fig. 11 (~80 kN, wheel 111)"),
-}
-wb = {
-    "critical speed, survives [km/h]": v_ok,
-    "critical speed, derails [km/h]": v_bad,
-    "derailment time at the first derailing speed [s]": float(bad["derailed_time_s"]),
-}
-g = guard_runs[("paper L_gb", True)].summary
-wb["guard rail at the overspeed: derailed [0/1]"] = float(g["derailed"])
-wb["guard rail at the overspeed: max lateral force, leading low wheel [kN]"] = g["max_guard_rail_force_y_11_N"] / 1e3
-wb["guard rail at the overspeed: max lateral force, other low wheels [kN]"] = max(
-    g[f"max_guard_rail_force_y_{w}_N"] for w in ov.LOW_WHEELS[1:]) / 1e3
-box = next(r for r in head_runs if r["head"] == "box" and r["L_gb [mm]"] == L_gb_small_mm)
-wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): derailed [0/1]"] = float(box["derailed"])
-wb["guard rail at the overspeed, box head, L_gb 5 mm (one car): max lateral force, leading low wheel [kN]"] = \
-    box["max guard-rail Fy 11 [kN]"]
-table = pd.DataFrame([{"quantity": k, "paper": v, "paper source": src, "workbench": wb.get(k, np.nan)}
-                      for k, (v, src) in paper.items()])
-table["difference"] = table["workbench"] - table["paper"]
-table["difference [%]"] = 100 * table["difference"] / table["paper"].where(table["paper"] != 0)
-table["workbench set-up"] = [(f"1 car, {track} track" if "(one car)" in q else f"{n_cars} car(s), {track} track")
-                             + (" (quick mode)" if quick else "") for q in table["quantity"]]
+mode = " (quick mode)" if quick else ""
+table = ov.paper_table({"critical_kmh": (v_ok, v_bad), "derailment_time_s": bad["derailed_time_s"],
+                        "guard_rail": guard_runs[("paper L_gb", True)].summary,
+                        "box_head": head_summaries[("box", L_gb_small_mm)]},
+                       set_up=f"{n_cars} car(s), {track} track{mode}", one_car_set_up=f"1 car, {track} track{mode}")
 report.save_table(table, "paper_vs_workbench")
 table
 
@@ -495,10 +469,10 @@ def explore(speed_kmh=paper_overspeed_kmh, guard_rail=True, L_gb_mm=L_gb_small_m
     fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
     ch = r.channels
     for w in ("11", "21", "31", "41"):
-        axes[0].plot(ch["time_s"], ch[f"wheel_{w}_rise_m"] * 1e3, label=f"wheel {w}")
-        el = [c for c in ch.columns if c.startswith(f"guard_rail_car_1_ws_{w[0]}_") and c.endswith("_force_y_N")]
-        if el:
-            axes[1].plot(ch["time_s"], ch[el[0]].abs() / 1e3, label=f"wheel {w}")
+        axes[0].plot(ch["time_s"], ch[ov.wheel_channel(w, "rise_m", n_cars=1)] * 1e3, label=f"wheel {w}")
+        force = ov.guard_rail_channel(ch, int(w[0]), "force_y_N")
+        if force is not None:
+            axes[1].plot(ch["time_s"], ch[force].abs() / 1e3, label=f"wheel {w}")
     axes[0].axhline(ov.FLANGE_HEIGHT_M * 1e3, color="k", lw=0.8, ls=":")
     axes[0].set(ylabel="low-rail wheel rise [mm]", title=f"{speed_kmh:g} km/h, derailed: {r.summary['derailed']}")
     axes[1].set(xlabel="time [s]", ylabel="guard-rail lateral force [kN]")

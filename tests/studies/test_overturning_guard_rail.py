@@ -77,6 +77,9 @@ def test_guard_rail_run_reports_forces_and_channels():
     # on the tangent a centred wheelset is L_gb = 10 mm from the head: no contact, a force of zero
     assert all(s[f"max_guard_rail_force_y_{w}_N"] == 0.0 for w in ov.LOW_WHEELS)
     assert any(c.startswith("guard_rail_car_1_ws_1") and c.endswith("_force_y_N") for c in res.channels.columns)
+    force = ov.guard_rail_channel(res.channels, 1, "force_y_N")
+    assert force.startswith("guard_rail_car_1_ws_1_") and force.endswith("_force_y_N")
+    assert ov.guard_rail_channel(ov.OVERTURNING_GUARD_RAIL(**SHORT).channels, 1, "force_y_N") is None
     assert ov.guard_rail_hertz_constant() > 1e9   # steel on steel, radii of tens of mm: order 1e10 N/m^1.5
 
 
@@ -173,3 +176,32 @@ def test_containment_map_runs_a_search_per_cell_with_the_guard_rail_on(tmp_path)
     assert len(runs) == 4 and runs["param.guard_rail"].all()
     with pytest.raises(ParameterError, match="guard_rail"):
         ov.containment_map(tmp_path / "off", cells, guard_rail=False, **fixed)
+
+
+def test_paper_table_sets_the_workbench_beside_the_papers_values_from_the_data_file():
+    targets = ov.paper_targets()
+    assert targets["critical_speed_derails"]["value"] == 119.0 and all("source" in t for t in targets.values())
+    guard = {"derailed": False, **{f"max_guard_rail_force_y_{w}_N": 1e3 * k for k, w in enumerate(ov.LOW_WHEELS, 1)}}
+    table = ov.paper_table({"critical_kmh": (117.5, 120.0), "derailment_time_s": 7.0, "guard_rail": guard},
+                           set_up="5 cars", one_car_set_up="1 car")
+    assert list(table.columns) == ["quantity", "paper", "paper source", "workbench", "difference", "difference [%]",
+                                   "workbench set-up"]
+    rows = table.set_index("quantity")
+    assert rows.loc["critical speed, survives [km/h]", "difference"] == pytest.approx(117.5 - 118.0)
+    assert rows.loc["critical speed, derails [km/h]", "difference [%]"] == pytest.approx(100 * 1.0 / 119.0)
+    # leading low wheel 11 is 1 kN here, the others up to 4 kN
+    assert rows.loc["guard rail at the overspeed: max lateral force, leading low wheel [kN]", "workbench"] == 1.0
+    assert rows.loc["guard rail at the overspeed: max lateral force, other low wheels [kN]", "workbench"] == 4.0
+    # a paper value of 0 has no relative difference; a result not given leaves its rows empty
+    assert math.isnan(rows.loc["guard rail at the overspeed: derailed [0/1]", "difference [%]"])
+    one_car = table[table["workbench set-up"] == "1 car"]
+    assert len(one_car) == 2 and one_car["workbench"].isna().all()
+
+
+def test_channel_names_of_one_car_and_of_the_train():
+    assert ov.wheel_channel("11", "rise_m", n_cars=1) == "wheel_11_rise_m"
+    assert ov.wheel_channel("42", "Q_N", n_cars=5, car=3) == "car_3_wheel_42_Q_N"
+    with pytest.raises(ParameterError, match="car"):
+        ov.wheel_channel("11", "rise_m", n_cars=5, car=6)
+    with pytest.raises(ParameterError, match="car"):
+        ov.wheel_channel("11", "rise_m", n_cars=1, car=2)

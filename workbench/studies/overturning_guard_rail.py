@@ -21,7 +21,7 @@ Model
       curve, cant 140 mm, no irregularities (paper, Fig. 5). ``track =
       "flexible"`` (default): GENSYS-like moving track pieces, one per
       wheelset (rails on a track block, ``data/track/standard_ballasted.toml``;
-      see :mod:`workbench.vehicle.assemble`); ``"rigid"``: rails fixed to the
+      see :mod:`workbench.vehicle.conventional`); ``"rigid"``: rails fixed to the
       alignment. The flexible track costs about twice the rigid one, which
       is affordable (a 10 s run of one car on flexible track takes a few
       seconds), so it is the default, as in the paper.
@@ -83,7 +83,12 @@ Summary (units in the names; the leading car, ``car 1``, unless stated)
 Channels
     The run's, with the criteria names per car (``car_1_wheel_11_Q_N``; for
     one car without the prefix) and the guard-rail elements'
-    (``guard_rail_car_1_ws_1_force_y_N`` ...).
+    (``guard_rail_car_1_ws_1_<candidate>_force_y_N`` ...); :func:`wheel_channel` and
+    :func:`guard_rail_channel` name them.
+Beside the paper
+    :func:`paper_table` sets the workbench's results beside the paper's numbers
+    (``data/overturning_guard_rail/paper_targets.toml``, each with its place in
+    the paper; never used by the model).
 """
 
 from __future__ import annotations
@@ -91,6 +96,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import tomllib
+from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 import pandas as pd
@@ -102,6 +110,7 @@ from ..solve import run as run_system
 from ..solve.run import DivergenceError
 from ..track import Alignment, Curve, RailSetup, Tangent, Transition
 from ..vehicle import trainset as _ts
+from ..vehicle import names as _names
 from ..vehicle.assemble import build_vehicle
 from ..vehicle.setup import RunSetup
 from ..vehicle.templates import load_vehicle
@@ -130,6 +139,9 @@ OUTPUT_RATE_HZ = 200.0
 #: after it. Short, because past the derailment the running table is clamped and the integrator slows down
 #: (one car, line head, L_gb 5 mm at 119 km/h: 1.6 s of wall time before the derailment, minutes after it)
 CHUNK_S = 0.25
+#: the paper's numbers for the comparison table (never used by the model). A path of its own until the
+#: workbench has one data_path() (architecture review, problem 5)
+PAPER_TARGETS = Path(__file__).resolve().parents[2] / "data" / "overturning_guard_rail" / "paper_targets.toml"
 #: low-rail side of a left curve with cant > 0 (the right rail is raised): wheel ids end in "1"
 LOW_SIDE = "left"
 WHEELS = tuple(f"{k}{s}" for k in range(1, 5) for s in (1, 2))
@@ -273,11 +285,46 @@ def build(params: dict):
         cand = gp.candidate(0, LOW_SIDE)
         for ci, names in enumerate(cars):
             for k, ws in enumerate(names.wheelsets):
-                el = b.add_obstacle_contact(f"guard_rail_{prefixes[ci] or 'car_1_'}ws_{k + 1}", obstacles, [(ws, cand)])
+                el = b.add_obstacle_contact(guard_rail_element(k + 1, ci + 1), obstacles, [(ws, cand)])
                 if ci == 0:
                     guard[f"{k + 1}1"] = el[0]
     return b.build(), {"cars": cars, "prefixes": prefixes, "guard": guard, "C_H": C_H, "transition_start_m": s_tr,
                        "rise_limit_m": limit}
+
+
+def wheel_channel(wheel: str, quantity: str, *, n_cars: int, car: int = 1) -> str:
+    """The run's channel of ``quantity`` (``rise_m``, ``Q_N``, ...) of wheel ``wheel`` (``"11"``) of car ``car``.
+
+    Car 1 leads. One car (``n_cars`` = 1): no prefix (``wheel_11_rise_m``); the train: the trainset's vehicle
+    name (``car_1_wheel_11_rise_m``).
+    """
+    if n_cars == 1:
+        if car != 1:
+            raise ParameterError("car", car, "1 (one car)")
+        return _names.wheel_channel(wheel, quantity)
+    vehicles = _ts.load_trainset(TRAINSET).vehicles
+    if isinstance(car, bool) or not isinstance(car, int) or not 1 <= car <= len(vehicles):
+        raise ParameterError("car", car, f"1 .. {len(vehicles)}")
+    return _names.wheel_channel(wheel, quantity, f"{vehicles[car - 1].name}_")
+
+
+def guard_rail_element(wheelset: int, car: int = 1) -> str:
+    """Name of the guard-rail contact element of wheelset ``wheelset`` (1 leads) of car ``car`` (one car: 1)."""
+    return f"guard_rail_car_{car}_ws_{wheelset}"
+
+
+def guard_rail_channel(channels: pd.DataFrame, wheelset: int, quantity: str, car: int = 1) -> str | None:
+    """The column of ``channels`` holding the guard rail's ``quantity`` (``force_y_N``, ``force_s_N``, ...) on the
+    low wheel of wheelset ``wheelset`` of car ``car``; None in a run without a guard rail.
+
+    The element :func:`guard_rail_element` has one output set per contact candidate (``<element>_<candidate>``);
+    the low wheel's flange back is its only candidate.
+    """
+    head, tail = guard_rail_element(wheelset, car) + "_", "_" + quantity
+    found = [c for c in channels.columns if c.startswith(head) and c.endswith(tail)]
+    if len(found) > 1:
+        raise KeyError(f"{len(found)} guard-rail channels match wheelset {wheelset}, {quantity!r}: {found}")
+    return found[0] if found else None
 
 
 def _criteria_channels(channels: pd.DataFrame, cars) -> pd.DataFrame:
@@ -379,6 +426,56 @@ def guard_rail_hertz_constant() -> float:
     from ..contact import obstacles as _ob
 
     return float(_ob.load_guard_rail_parameters(GUARD_RAIL).hertz().C_H)
+
+
+def paper_targets() -> dict:
+    """The paper's values, by key: ``{quantity, value, unit, source, one_car}`` (``PAPER_TARGETS``)."""
+    with open(PAPER_TARGETS, "rb") as fh:
+        doc = tomllib.load(fh)
+    return {k: v for k, v in doc.items() if isinstance(v, dict)}
+
+
+def paper_table(results: Mapping, *, set_up: str = "", one_car_set_up: str = "") -> pd.DataFrame:
+    """Paper vs workbench, one row per quantity of ``PAPER_TARGETS``.
+
+    Parameters
+    ----------
+    results : mapping
+        What the workbench computed; a missing entry leaves its rows NaN:
+        ``critical_kmh`` (highest speed survived, lowest derailed) [km/h] of the critical-speed search;
+        ``derailment_time_s`` [s] at the lowest derailing speed; ``guard_rail``: the summary of the run at
+        the paper's overspeed with the paper's guard rail; ``box_head``: the summary of the one-car run
+        with the box head at L_gb 5 mm.
+    set_up, one_car_set_up : str
+        What the rows were run on (cars, track, mode), for the train's rows and the one-car rows.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``quantity``, ``paper``, ``paper source``, ``workbench``, ``difference`` (workbench - paper),
+        ``difference [%]`` (of the paper's value, NaN where it is 0), ``workbench set-up``.
+    """
+    wb = {}
+    if "critical_kmh" in results:
+        wb["critical_speed_survives"], wb["critical_speed_derails"] = (float(v) for v in results["critical_kmh"])
+    if "derailment_time_s" in results:
+        wb["derailment_time"] = float(results["derailment_time_s"])
+    g = results.get("guard_rail")
+    if g is not None:
+        wb["guard_rail_derailed"] = float(g["derailed"])
+        wb["guard_rail_force_leading"] = g["max_guard_rail_force_y_11_N"] / 1e3
+        wb["guard_rail_force_others"] = max(g[f"max_guard_rail_force_y_{w}_N"] for w in LOW_WHEELS[1:]) / 1e3
+    box = results.get("box_head")
+    if box is not None:
+        wb["box_head_derailed"] = float(box["derailed"])
+        wb["box_head_force_leading"] = box["max_guard_rail_force_y_11_N"] / 1e3
+    targets = paper_targets()
+    table = pd.DataFrame([{"quantity": t["quantity"], "paper": t["value"], "paper source": t["source"],
+                           "workbench": wb.get(k, np.nan)} for k, t in targets.items()])
+    table["difference"] = table["workbench"] - table["paper"]
+    table["difference [%]"] = 100 * table["difference"] / table["paper"].where(table["paper"] != 0)
+    table["workbench set-up"] = [one_car_set_up if t.get("one_car", False) else set_up for t in targets.values()]
+    return table
 
 
 OVERTURNING_GUARD_RAIL = register(Scenario(

@@ -301,6 +301,20 @@ class TrainsetNames:
             out.update(v.channel_map)
         return out
 
+    def wheel_channel(self, car, wheel: str, quantity: str) -> str:
+        """The criteria channel of ``quantity`` of wheel ``wheel`` (``"11"``) of vehicle ``car``.
+
+        ``car``: the index among the built vehicles (0 leads) or the vehicle's name (``"car_1"``).
+        """
+        if isinstance(car, str):
+            if car not in self.vehicle_names:
+                raise KeyError(f"no vehicle {car!r}; built: {', '.join(self.vehicle_names)}")
+            car = self.vehicle_names.index(car)
+        if isinstance(car, bool) or not isinstance(car, (int, np.integer)) or not 0 <= car < len(self.vehicles):
+            raise KeyError(f"no vehicle {car!r}: an index 0 .. {len(self.vehicles) - 1} or a name of "
+                           f"{', '.join(self.vehicle_names)}")
+        return self.vehicles[car].wheel_channel(wheel, quantity)
+
 
 def _gap_record(ts: Trainset, k: int):
     g = ts.gaps[k]
