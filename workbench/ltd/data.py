@@ -17,10 +17,6 @@ from ..params import (DATA_ROOT, ArrayOf, DataFileError, ParameterError, Plain, 
 from .curves import DraftGearCurve, SpeedCurve
 from .model import Controls, CouplingType, DavisResistance, Route, Train, VehicleType
 
-# kept while ltd/freight.py moves to workbench/studies (issue 13): new code calls workbench.params.data_path
-DATA_DIR = DATA_ROOT
-
-
 class LtdDataError(DataFileError):
     """A train or braking-case file that cannot be used: names the file and the entry."""
 
@@ -191,10 +187,6 @@ class BrakingCase:
     force_bound: float
     sources: tuple
     title: str
-
-
-#: the former name of :class:`BrakingCase` (``workbench.studies.scenarios.Scenario`` is the study protocol)
-Scenario = BrakingCase
 
 
 def load_scenario(name_or_path="freight_3pack_braking") -> BrakingCase:

@@ -1,4 +1,4 @@
-"""The ``overturning`` scenario (workbench/studies/overturning.py): parameters, summary, CLI.
+"""The ``overturning_guard_rail`` scenario (workbench/studies/overturning_guard_rail.py): parameters, summary, CLI.
 
 Short runs only (one car, rigid track, a fraction of a second on the tangent before the transition); the
 study itself runs in notebooks/overturning_guard_rail/.
@@ -12,14 +12,14 @@ import pytest
 
 from workbench import studies
 from workbench.params import ParameterError
-from workbench.studies import overturning as ov
+from workbench.studies import overturning_guard_rail as ov
 
 SHORT = dict(n_cars=1, track="rigid", duration_s=0.3, speed_kmh=100.0)
 
 
 def test_registered_with_declared_metrics():
-    sc = studies.get("overturning")
-    assert sc is ov.OVERTURNING
+    sc = studies.get("overturning_guard_rail")
+    assert sc is ov.OVERTURNING_GUARD_RAIL
     # every metric states its unit in brackets, or is a text / id
     for name, doc in sc.metrics.items():
         assert doc.startswith("[") or name == "derailed_wheel", name
@@ -29,17 +29,17 @@ def test_registered_with_declared_metrics():
                                         ("n_cars", 0), ("track", "floating"), ("guard_rail", 1)])
 def test_bad_values_name_the_parameter(key, value):
     with pytest.raises(ParameterError, match=re.escape(key)):
-        ov.OVERTURNING.resolve({key: value})
+        ov.OVERTURNING_GUARD_RAIL.resolve({key: value})
 
 
 def test_unknown_parameter_lists_the_known_ones():
     with pytest.raises(studies.UnknownParameter, match="speed_kmh"):
-        ov.OVERTURNING.resolve({"speed": 119.0})
+        ov.OVERTURNING_GUARD_RAIL.resolve({"speed": 119.0})
 
 
 def test_three_cars_and_a_roll_stiffness_below_the_springs_are_refused():
     with pytest.raises(ParameterError, match="n_cars"):
-        ov.OVERTURNING(n_cars=3, duration_s=0.1)
+        ov.OVERTURNING_GUARD_RAIL(n_cars=3, duration_s=0.1)
     # the springs alone give 2 k_z b_s^2 = 2 x 350 kN/m x (1 m)^2 = 0.7 MN m/rad per bogie (template)
     with pytest.raises(ParameterError, match="secondary_roll_stiffness"):
         ov.vehicle_template(secondary_roll_stiffness_N_m_per_rad=0.5e6)
@@ -53,7 +53,7 @@ def test_overrides_change_only_what_they_name():
 
 
 def test_short_run_summary_and_static_loads():
-    res = ov.OVERTURNING(**SHORT)
+    res = ov.OVERTURNING_GUARD_RAIL(**SHORT)
     s = res.summary
     assert set(s) == set(ov.METRICS)
     assert s["derailed"] is False and s["derailed_time_s"] is None and s["derailed_wheel"] == ""
@@ -72,23 +72,37 @@ def test_short_run_summary_and_static_loads():
 
 
 def test_guard_rail_run_reports_forces_and_channels():
-    res = ov.OVERTURNING(**SHORT, guard_rail=True)
+    res = ov.OVERTURNING_GUARD_RAIL(**SHORT, guard_rail=True)
     s = res.summary
     # on the tangent a centred wheelset is L_gb = 10 mm from the head: no contact, a force of zero
     assert all(s[f"max_guard_rail_force_y_{w}_N"] == 0.0 for w in ov.LOW_WHEELS)
     assert any(c.startswith("guard_rail_car_1_ws_1") and c.endswith("_force_y_N") for c in res.channels.columns)
+    force = ov.guard_rail_channel(res.channels, 1, "force_y_N")
+    assert force.startswith("guard_rail_car_1_ws_1_") and force.endswith("_force_y_N")
+    assert ov.guard_rail_channel(ov.OVERTURNING_GUARD_RAIL(**SHORT).channels, 1, "force_y_N") is None
     assert ov.guard_rail_hertz_constant() > 1e9   # steel on steel, radii of tens of mm: order 1e10 N/m^1.5
 
 
 def test_cli_prints_the_summary_as_json(capsys):
     from workbench.cli import main
 
-    args = ["run", "overturning", "--json"] + [f"--param={k}={v}" for k, v in SHORT.items()]
+    args = ["run", "overturning_guard_rail", "--json"] + [f"--param={k}={v}" for k, v in SHORT.items()]
     assert main(args) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["derailed"] is False and set(summary) == set(ov.METRICS)
-    assert main(["run", "overturning", "--param", "speed_kmh=fast"]) == 2
+    assert main(["run", "overturning_guard_rail", "--param", "speed_kmh=fast"]) == 2
     assert "speed_kmh" in capsys.readouterr().err
+
+
+def test_the_old_key_is_an_error_that_names_the_new_and_the_known_keys(capsys):
+    from workbench.cli import main
+
+    assert main(["run", "overturning"] + [f"--param={k}={v}" for k, v in SHORT.items()]) == 2
+    err = capsys.readouterr().err
+    assert "no scenario 'overturning'" in err and "now 'overturning_guard_rail'" in err
+    assert "registered: " in err and "vehicle_curve" in err
+    with pytest.raises(studies.UnknownScenario, match="overturning_guard_rail"):
+        studies.get("overturning")
 
 
 def test_containment_cells_are_two_planes_through_the_paper_rail_once_each():
@@ -162,3 +176,32 @@ def test_containment_map_runs_a_search_per_cell_with_the_guard_rail_on(tmp_path)
     assert len(runs) == 4 and runs["param.guard_rail"].all()
     with pytest.raises(ParameterError, match="guard_rail"):
         ov.containment_map(tmp_path / "off", cells, guard_rail=False, **fixed)
+
+
+def test_paper_table_sets_the_workbench_beside_the_papers_values_from_the_data_file():
+    targets = ov.paper_targets()
+    assert targets["critical_speed_derails"]["value"] == 119.0 and all("source" in t for t in targets.values())
+    guard = {"derailed": False, **{f"max_guard_rail_force_y_{w}_N": 1e3 * k for k, w in enumerate(ov.LOW_WHEELS, 1)}}
+    table = ov.paper_table({"critical_kmh": (117.5, 120.0), "derailment_time_s": 7.0, "guard_rail": guard},
+                           set_up="5 cars", one_car_set_up="1 car")
+    assert list(table.columns) == ["quantity", "paper", "paper source", "workbench", "difference", "difference [%]",
+                                   "workbench set-up"]
+    rows = table.set_index("quantity")
+    assert rows.loc["critical speed, survives [km/h]", "difference"] == pytest.approx(117.5 - 118.0)
+    assert rows.loc["critical speed, derails [km/h]", "difference [%]"] == pytest.approx(100 * 1.0 / 119.0)
+    # leading low wheel 11 is 1 kN here, the others up to 4 kN
+    assert rows.loc["guard rail at the overspeed: max lateral force, leading low wheel [kN]", "workbench"] == 1.0
+    assert rows.loc["guard rail at the overspeed: max lateral force, other low wheels [kN]", "workbench"] == 4.0
+    # a paper value of 0 has no relative difference; a result not given leaves its rows empty
+    assert math.isnan(rows.loc["guard rail at the overspeed: derailed [0/1]", "difference [%]"])
+    one_car = table[table["workbench set-up"] == "1 car"]
+    assert len(one_car) == 2 and one_car["workbench"].isna().all()
+
+
+def test_channel_names_of_one_car_and_of_the_train():
+    assert ov.wheel_channel("11", "rise_m", n_cars=1) == "wheel_11_rise_m"
+    assert ov.wheel_channel("42", "Q_N", n_cars=5, car=3) == "car_3_wheel_42_Q_N"
+    with pytest.raises(ParameterError, match="car"):
+        ov.wheel_channel("11", "rise_m", n_cars=5, car=6)
+    with pytest.raises(ParameterError, match="car"):
+        ov.wheel_channel("11", "rise_m", n_cars=1, car=2)
