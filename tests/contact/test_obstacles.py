@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 
 from workbench.contact import obstacles as ob
-from workbench.contact import obstacles_demo as demo
 from workbench.contact.impact import ImpactLaw, drop_test
 from workbench.params import ParameterError
 from workbench.track import Alignment, Curve, Grade, Tangent, Transition, load_track_parameters
 from workbench.track.alignment import N_STATE
+
+from . import _wheelset_oracle as demo
 
 P = ob.load_obstacle_parameters("x2000_guidance")
 TRACK = load_track_parameters(P.track)

@@ -14,11 +14,11 @@ from scipy.spatial.transform import Rotation
 
 from workbench.config import quick_mode
 from workbench.contact import obstacles as ob
-from workbench.contact import obstacles_demo as od
 from workbench.params import ParameterError
 from workbench.solve import SystemBuilder, evaluate, quaternion_from_euler, run
 from workbench.track import Alignment, Tangent, load_track_parameters
 
+from ..contact import _wheelset_oracle as od
 from ._helpers import omega_body, rotations, state_with
 
 R0 = 0.55          # [m] wheel tape-circle radius (X2000 power car: 1100 mm wheels)
@@ -182,7 +182,7 @@ def test_energy_balance_on_flat_ballast_shoulder(track):
 
 
 def test_demo_bounce_at_200_kmh(track):
-    """The engine against obstacles_demo (its own fixed-step RK4) for the derailed X2000 wheelset at 200 km/h.
+    """The engine against the wheelset oracle (its own fixed-step RK4) for the derailed X2000 wheelset at 200 km/h.
 
     Same wheelset (no sprung share), same start: flange tips 5 mm above the sleeper tops, 0.25 m to the
     left, rolling at 200 km/h. The demo's wheelset has its yaw held at zero; the engine's is free but both
@@ -194,7 +194,7 @@ def test_demo_bounce_at_200_kmh(track):
     sh = od.load_wheelset_share("x2000_power_car")
     sh0 = dataclasses.replace(sh, sprung_mass=0.0, suspension_stiffness=0.0, suspension_damping=0.0)
     distance = 4.0 if quick_mode() else 8.0
-    # the demo's track (obstacles_demo.bounce_over_sleepers): sleepers from s = 0, rails beyond both ends
+    # the oracle's track (_wheelset_oracle.bounce_over_sleepers): sleepers from s = 0, rails beyond both ends
     params = ob.load_obstacle_parameters(sh.obstacles)
     tp = load_track_parameters(params.track)
     length = distance + 10.0

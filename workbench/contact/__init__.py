@@ -3,7 +3,7 @@
 Modules: ``profiles`` (wheel and rail profiles), ``geometry`` (contact tables),
 ``conicity``, ``hertz`` (elliptical Hertz contact), ``creep`` (Kalker, Polach,
 Shen-Hedrick-Elkins, FASTSIM), ``steady`` (one wheelset at a prescribed state), ``yaw`` (3-D contact
-search of a yawed wheelset: how much the zero-yaw tables miss), ``obstacles`` (track-mounted features and candidate contact points on bodies: sleepers, fasteners, rails, ballast, walls, guard rails on the flange back; one mechanism) with ``obstacles_demo`` (a derailed wheelset on sleepers)
+search of a yawed wheelset: how much the zero-yaw tables miss), ``obstacles`` (track-mounted features and candidate contact points on bodies: sleepers, fasteners, rails, ballast, walls, guard rails on the flange back; one mechanism)
 and ``impact`` (Lankarani-Nikravesh and Flores impact laws, Hertz point contact
 with regularized Coulomb friction).
 

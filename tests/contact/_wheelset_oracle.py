@@ -1,9 +1,12 @@
-r"""Scenario helpers for the post-derailment contact layer, without the vehicle engine.
+r"""Reference oracle for the obstacle tests: a compiled rigid wheelset share on the obstacles, without the engine.
 
-A compiled rigid **wheelset share**: one wheelset (x, y, z, roll phi, spin
-theta; yaw held at zero, so the gyroscopic yaw moment is carried by that
-constraint and the roll and spin equations are exact) and a sprung share of
-the vehicle that follows it in x and y and moves vertically on its own,
+Not part of the library: ``tests/contact/test_obstacles.py`` checks the obstacle contact with it
+(bounces, stopping, handover) and ``tests/solve/test_obstacle_element.py`` compares the engine's
+obstacle element with it, an integrator written independently of ``workbench.solve``.
+
+A **wheelset share**: one wheelset (x, y, z, roll phi, spin theta; yaw held at zero, so the
+gyroscopic yaw moment is carried by that constraint and the roll and spin equations are exact) and
+a sprung share of the vehicle that follows it in x and y and moves vertically on its own,
 connected by two compression-only spring-dampers at the axle boxes::
 
             sprung share m_s (z_s)
@@ -34,7 +37,7 @@ Entry points (each returns DataFrames whose column names carry units):
 
 The track is straight and level (global = track frame), but the candidates
 go through :func:`workbench.contact.obstacles.obstacle_forces`, i.e. the
-global-to-track projection, as the engine will.
+global-to-track projection the engine uses.
 
 References
 ----------
@@ -54,9 +57,9 @@ import numba
 import numpy as np
 import pandas as pd
 
-from .. import params as _p
-from ..track import STANDARD_GRAVITY, Alignment, Tangent, load_track_parameters
-from . import obstacles as ob
+from workbench import params as _p
+from workbench.contact import obstacles as ob
+from workbench.track import STANDARD_GRAVITY, Alignment, Tangent, load_track_parameters
 
 __all__ = ["WheelsetShare", "load_wheelset_share", "available_wheelset_shares", "ObstacleRun",
            "run_wheelset", "bounce_over_sleepers", "wagon_stopping", "wheel_off_rail", "drop_on_sleeper",
