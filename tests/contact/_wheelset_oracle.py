@@ -37,7 +37,9 @@ Entry points (each returns DataFrames whose column names carry units):
 
 The track is straight and level (global = track frame), but the candidates
 go through :func:`workbench.contact.obstacles.obstacle_forces`, i.e. the
-global-to-track projection the engine uses.
+global-to-track projection the engine uses. :func:`track_to_global` (the inverse of
+:func:`workbench.contact.obstacles.global_to_track`) and :func:`track_frame` build test states on
+any alignment.
 
 References
 ----------
@@ -60,10 +62,11 @@ import pandas as pd
 from workbench import params as _p
 from workbench.contact import obstacles as ob
 from workbench.track import STANDARD_GRAVITY, Alignment, Tangent, load_track_parameters
+from workbench.track.alignment import CANT_ANGLE, GRADE, HEADING, X, Y, Z, track_rotation, track_state
 
 __all__ = ["WheelsetShare", "load_wheelset_share", "available_wheelset_shares", "ObstacleRun",
            "run_wheelset", "bounce_over_sleepers", "wagon_stopping", "wheel_off_rail", "drop_on_sleeper",
-           "impact_spacing"]
+           "impact_spacing", "track_to_global", "track_frame"]
 
 # -- integrator parameter vector --------------------------------------------------------------
 (P_MW, P_IXX, P_IYY, P_MS, P_K, P_C, P_BS, P_G, P_ROLL_FREE, P_SPIN_FREE, P_DELTA0, P_DREF, P_STOP_REVERSE,
@@ -204,6 +207,45 @@ class ObstacleRun:
     trajectory: pd.DataFrame
     impacts: pd.DataFrame
     summary: dict
+
+
+# ============================================================================================
+# track coordinates of test states
+# ============================================================================================
+
+@numba.njit(cache=True)
+def track_to_global(align_tables, s, y, z, state, out):
+    """Global position of the track point (s, y, z); inverse of :func:`workbench.contact.obstacles.global_to_track`.
+
+    Parameters
+    ----------
+    align_tables : tuple
+    s, y, z : float
+        Track coordinates [m].
+    state : (N_STATE,) float array
+        Work array (receives the alignment state at s).
+    out : (3,) float array
+        Receives x, y, z [m].
+
+    References
+    ----------
+    Cant rotation about the centreline at top-of-rail level, ``workbench.track.alignment``.
+    """
+    track_state(align_tables, s, state)
+    ph = state[CANT_ANGLE]
+    c, sn = math.cos(ph), math.sin(ph)
+    d = y * c + z * sn
+    dz = -y * sn + z * c
+    psi = state[HEADING]
+    out[0] = state[X] - d * math.sin(psi)
+    out[1] = state[Y] + d * math.cos(psi)
+    out[2] = state[Z] + dz
+
+
+def track_frame(align_tables, s, state, Q):
+    """Fill ``state`` with the alignment state at s [m] and ``Q`` with the track frame there (track -> global)."""
+    track_state(align_tables, s, state)
+    Q[:, :] = np.reshape(track_rotation(state[HEADING], state[GRADE], state[CANT_ANGLE]), (3, 3))
 
 
 # ============================================================================================

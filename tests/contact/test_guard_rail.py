@@ -13,6 +13,7 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from workbench.contact import obstacles as ob
+from workbench.contact.obstacles import narrow_phase
 from workbench.contact.hertz import STEEL
 from workbench.contact.profiles import lm_approximate, s1002
 from workbench.params import ParameterError
@@ -259,11 +260,11 @@ def test_line_head_sees_the_yaw_of_the_wheel():
         e1, e2 = np.array([math.cos(yaw), math.sin(yaw), 0.0]), np.array([0.0, 0.0, 1.0])
         p = c[:, None] + R * (np.cos(th) * e1[:, None] + np.sin(th) * e2[:, None])
         dist = np.hypot(p[1] - y_line, p[2] - z_line)
-        # the two local minima (chord ends), blended by the smooth maximum of the module (_LINE_BLEND)
+        # the two local minima (chord ends), blended by the smooth maximum of narrow_phase (LINE_BLEND)
         loc = np.flatnonzero((dist[1:-1] <= dist[:-2]) & (dist[1:-1] <= dist[2:])) + 1
         k1, k2 = sorted(loc, key=lambda i: dist[i])[:2]
         p1, p2 = rho + r_h - dist[k1], rho + r_h - dist[k2]
-        eps, half = ob._LINE_BLEND, 0.5 * (p1 - p2)
+        eps, half = narrow_phase.LINE_BLEND, 0.5 * (p1 - p2)
         root = math.hypot(half, eps)
         w1 = 0.5 + 0.5 * half / root
         # sampling step 3e-6 rad: each minimum is found to ~R dth^2 = 4e-12 m

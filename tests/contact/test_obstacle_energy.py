@@ -22,6 +22,7 @@ import pytest
 
 from workbench.config import quick_mode
 from workbench.contact import obstacles as ob
+from workbench.contact.obstacles import narrow_phase
 from workbench.track import load_track_parameters
 
 P = ob.load_obstacle_parameters("x2000_guidance")
@@ -266,9 +267,9 @@ def test_box_gap_gradients_match_central_differences(name):
                                low + rng.uniform(-0.04, 0.01)])
         dC = rng.normal(size=3)
         dth = rng.normal(size=3)
-        res = ob._box_gap(row, *C, *axis, R, h, rho)
-        plus = ob._box_gap(row, *(C + eps * dC), *_rotate(axis, eps * dth), R, h, rho)[0]
-        minus = ob._box_gap(row, *(C - eps * dC), *_rotate(axis, -eps * dth), R, h, rho)[0]
+        res = narrow_phase.box_gap(row, *C, *axis, R, h, rho)
+        plus = narrow_phase.box_gap(row, *(C + eps * dC), *_rotate(axis, eps * dth), R, h, rho)[0]
+        minus = narrow_phase.box_gap(row, *(C - eps * dC), *_rotate(axis, -eps * dth), R, h, rho)[0]
         fd = (plus - minus) / (2.0 * eps)
         an = np.array(res[7:10]) @ dC + np.array(res[10:13]) @ dth
         # central difference: truncation ~eps^2 x curvature (1/rho ~ 100 /m) ~ 1e-10, round-off of 1 m

@@ -257,7 +257,7 @@ def test_global_track_round_trip_on_a_canted_graded_curve():
     rng = np.random.default_rng(7)
     for _ in range(50):
         s, y, z = rng.uniform(5.0, 160.0), rng.uniform(-1.5, 1.5), rng.uniform(-0.3, 0.8)
-        ob.track_to_global(ALIGN.tables, s, y, z, st, g)
+        demo.track_to_global(ALIGN.tables, s, y, z, st, g)
         status = ob.global_to_track(ALIGN.tables, g[0], g[1], g[2], s + rng.uniform(-1.0, 1.0), st, Q, pos)
         assert status >= 0
         # track_project stops at 1e-10 m steps; cant and 1/(1 - kappa y) amplify it well below 1e-8 m
@@ -275,14 +275,14 @@ def test_obstacle_forces_rotates_the_track_force_into_global_and_takes_moments_a
     cands = ob.CandidateSet((ob.ContactCandidate(0, (0.2, 0.0, 0.0), name="p"),))
     st = np.zeros(N_STATE)
     gp = np.zeros(3)
-    ob.track_to_global(ALIGN.tables, si, 0.3, TOP - 0.002, st, gp)
+    demo.track_to_global(ALIGN.tables, si, 0.3, TOP - 0.002, st, gp)
     body_pos = (gp - np.array([0.2, 0.0, 0.0]))[None, :]
     out = np.zeros((1, ob.N_OUT))
     args = (np.eye(3)[None], np.zeros((1, 3)), np.zeros((1, 3)), np.array([si]), ob.new_contact_state(1), True, out,
             np.zeros((0, 6)), np.zeros((0, 3)), np.zeros(ob.N_WORK))
     ob.obstacle_forces(ALIGN.tables, obs.tables, cands.table, body_pos, *args)
     Q = np.zeros((3, 3))
-    ob.track_frame(ALIGN.tables, out[0, ob.OUT_S], st, Q)
+    demo.track_frame(ALIGN.tables, out[0, ob.OUT_S], st, Q)
     f_track = out[0, ob.OUT_FS:ob.OUT_FZ + 1]
     f_glob = out[0, ob.OUT_FXG:ob.OUT_FZG + 1]
     assert out[0, ob.OUT_MAX_PEN] == pytest.approx(0.002, abs=1e-8)  # projection round trip (see above)
