@@ -34,10 +34,10 @@ Model
       L_gb, H_gt, K_gr and friction 0.3 by default
       (``data/obstacles/overturning_guard_rail.toml``), the Hertz law of
       eq. (1) with C_H computed from the contacting radii
-      (:meth:`~workbench.contact.obstacles.GuardRailParameters.hertz`) and
-      Coulomb friction of eq. (2) (:func:`workbench.contact.obstacles.guard_rail_features`),
+      (:meth:`~workbench.devices.GuardRailParameters.hertz`) and
+      Coulomb friction of eq. (2) (:func:`workbench.devices.guard_rail_features`),
       against the flange-back candidate of every low-rail wheel
-      (:meth:`~workbench.contact.obstacles.GuardRailParameters.candidate`),
+      (:meth:`~workbench.devices.GuardRailParameters.candidate`),
       applied by :meth:`workbench.solve.SystemBuilder.add_obstacle_contact`.
 
 Derailed
@@ -196,10 +196,10 @@ def availability() -> dict:
     except ImportError:
         out["trainset"] = False
     try:
-        from ..contact import obstacles as _ob
+        from .. import devices as _dev
         from ..solve import SystemBuilder
 
-        out["guard_rail"] = (hasattr(_ob, "load_guard_rail_parameters")
+        out["guard_rail"] = (hasattr(_dev, "load_guard_rail_parameters")
                              and hasattr(SystemBuilder, "add_obstacle_contact"))
     except ImportError:
         out["guard_rail"] = False
@@ -258,7 +258,7 @@ def build(params: dict):
     if n_cars == 5 and not have["trainset"]:
         raise NotImplementedError(f"n_cars = 5 needs workbench.vehicle.trainset and data/trainsets/{TRAINSET}.toml")
     if p["guard_rail"] and not have["guard_rail"]:
-        raise NotImplementedError("guard_rail = true needs workbench.contact.obstacles.load_guard_rail_parameters "
+        raise NotImplementedError("guard_rail = true needs workbench.devices.load_guard_rail_parameters "
                                   "and SystemBuilder.add_obstacle_contact")
     tpl = vehicle_template(p["carbody_cg_height_m"], p["secondary_roll_stiffness_MNm_per_rad"] * 1e6)
     geo = tpl.geometry
@@ -286,9 +286,10 @@ def build(params: dict):
     C_H = None
     limit = FLANGE_HEIGHT_M
     if p["guard_rail"]:
+        from .. import devices as _dev
         from ..contact import obstacles as _ob
 
-        gp = _ob.load_guard_rail_parameters(GUARD_RAIL)
+        gp = _dev.load_guard_rail_parameters(GUARD_RAIL)
         feats = gp.features(track, "low", s_tr, track.length, clearance=p["L_gb_mm"] * 1e-3,
                             height=p["H_gt_mm"] * 1e-3, support_stiffness=p["K_gr_MN_per_m"] * 1e6,
                             shape=p["guard_rail_head"])
@@ -408,9 +409,9 @@ def run(params: dict) -> ScenarioResult:
 
 def guard_rail_hertz_constant() -> float:
     """C_H [N/m^1.5] of the wheel back on the guard-rail head, from the radii of the guard-rail set (eq. 1)."""
-    from ..contact import obstacles as _ob
+    from .. import devices as _dev
 
-    return float(_ob.load_guard_rail_parameters(GUARD_RAIL).hertz().C_H)
+    return float(_dev.load_guard_rail_parameters(GUARD_RAIL).hertz().C_H)
 
 
 OVERTURNING = register(Scenario(

@@ -4,7 +4,8 @@ One mechanism for everything a derailed wheel (or a low-reaching part of a bogie
 table of **features** in track coordinates (sleepers, fastenings, rail heads, walls, guard-rail
 heads, the KTH guidance rectangles) and a table of **candidates** fixed on bodies (rounded points,
 tori, cylinders), the penetration of each candidate into the features near it evaluated at every
-step; a ballast bed acts below the ballast surface.
+step; a ballast bed acts below the ballast surface. Devices that add features (the guard rail)
+live in :mod:`workbench.devices`.
 
 Modules, in the order the data flows:
 
@@ -20,8 +21,6 @@ Modules, in the order the data flows:
 ``parameter_files``  :func:`read_parameter_sections` for ``data/obstacles/*.toml``
 ``track_obstacles``  :class:`ObstacleParameters`, :func:`load_obstacle_parameters`, :func:`track_obstacles`,
                      :func:`guidance_rail_features`
-``guard_rail``       the guard-rail device (:class:`GuardRail`, :func:`guard_rail_features`, its parameter
-                     set, :func:`guard_rail_push`)
 ==================== ==============================================================================
 
 Conventions: track coordinates (s, y, z), s the plan arc length of the foot point on the
@@ -45,8 +44,6 @@ from .candidates import (CandidateSet, ContactCandidate, FlangeBackGeometry, Whe
 from .features import BoxFeature, LineFeature, PlaneFeature, feature
 from .forces import candidate_forces, evaluate_candidate
 from .global_frame import N_WORK, global_to_track, obstacle_forces
-from .guard_rail import (GuardRail, GuardRailHertz, GuardRailParameters, GuardRailWheelset, guard_rail_features,
-                         guard_rail_hertz_coefficient, guard_rail_push, load_guard_rail_parameters)
 from .laws import BallastLaw, ContactLaw, guard_rail_energy, guard_rail_force, series_hertz_split
 from .layout import (B_C, B_CD, B_E, B_HALF_LEN, B_MU, B_ON, B_RHO, B_RMIN, B_SHOULDER, B_SLOPE, B_VFRIC, B_VMIN,
                      B_WIDTH, B_ZS, C_AX, C_AY, C_AZ, C_BALLAST, C_BODY, C_H, C_PX, C_PY, C_PZ, C_R, C_RHO, F_C,
@@ -76,9 +73,6 @@ __all__ = [
     # compiled entry points
     "candidate_forces", "evaluate_candidate", "global_to_track", "obstacle_forces", "N_WORK",
     "series_hertz_split", "guard_rail_force", "guard_rail_energy",
-    # the guard-rail device
-    "GuardRail", "GuardRailHertz", "guard_rail_hertz_coefficient", "guard_rail_features", "GuardRailWheelset",
-    "GuardRailParameters", "load_guard_rail_parameters", "guard_rail_push",
     # table layouts (layout.py)
     "FEATURE_KINDS", "KIND_BOX", "KIND_PLANE", "KIND_LINE",
     "LAW_KINDS", "LAW_LN", "LAW_FLORES", "LAW_LINEAR", "LAW_GUARD",

@@ -4,7 +4,7 @@
 its unit (:data:`UNIT_FACTORS`) and keeping the source of every value; a file that cannot be used
 raises :class:`ObstacleParameterFileError` naming the file and the entry. The obstacle sets
 (:func:`~workbench.contact.obstacles.load_obstacle_parameters`) and the guard-rail device
-(:func:`workbench.contact.obstacles.load_guard_rail_parameters`) read their files through it.
+(:func:`workbench.devices.load_guard_rail_parameters`) read their files through it.
 """
 
 from __future__ import annotations

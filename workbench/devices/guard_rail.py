@@ -35,16 +35,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ... import params as _p
-from ...track.alignment import Alignment, Tangent
-from ..hertz import STEEL, ContactMaterial, curvatures_from_radii, ellipse_coefficients, hertz_stiffness
-from .candidates import CandidateSet, ContactCandidate, FlangeBackGeometry, flange_back_candidate, wheel_candidates
-from .features import BoxFeature, LineFeature, checked_extent
-from .global_frame import N_WORK, obstacle_forces
-from .laws import ContactLaw, guard_rail_force, series_hertz_split
-from .layout import N_OUT, OUT_ENERGY, OUT_FYG, OUT_FZG, OUT_MAX_PEN, OUT_MXG, OUT_MZG, OUT_N_ACTIVE
-from .obstacle_set import ObstacleSet, new_contact_state
-from .parameter_files import DATA_DIR, ObstacleParameterFileError, read_parameter_sections
+from .. import params as _p
+from ..contact.hertz import STEEL, ContactMaterial, curvatures_from_radii, ellipse_coefficients, hertz_stiffness
+from ..contact.obstacles import (DATA_DIR, N_OUT, N_WORK, OUT_ENERGY, OUT_FYG, OUT_FZG, OUT_MAX_PEN, OUT_MXG,
+                                 OUT_MZG, OUT_N_ACTIVE, BoxFeature, CandidateSet, ContactCandidate, ContactLaw,
+                                 FlangeBackGeometry, LineFeature, ObstacleParameterFileError, ObstacleSet,
+                                 flange_back_candidate, guard_rail_force, new_contact_state, obstacle_forces,
+                                 read_parameter_sections, series_hertz_split, wheel_candidates)
+from ..contact.obstacles.features import checked_extent
+from ..track.alignment import Alignment, Tangent
 
 @dataclass(frozen=True)
 class GuardRail:

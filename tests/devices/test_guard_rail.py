@@ -1,7 +1,8 @@
 """Guard rail as a track-mounted device: series Hertz-support law, C_H from the radii, placement, candidates, input.
 
-Model: ``workbench.contact.obstacles`` (GuardRail, guard_rail_features, flange_back_candidate,
-series_hertz_split); parameters ``data/obstacles/overturning_guard_rail.toml`` (Sun 2018, eqs. 1-2).
+Model: ``workbench.devices.guard_rail`` (GuardRail, guard_rail_features) on ``workbench.contact.obstacles``
+(flange_back_candidate, series_hertz_split); parameters ``data/obstacles/overturning_guard_rail.toml`` (Sun 2018,
+eqs. 1-2).
 """
 
 import math
@@ -12,6 +13,7 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
+from workbench import devices
 from workbench.contact import obstacles as ob
 from workbench.contact.obstacles import narrow_phase
 from workbench.contact.hertz import STEEL
@@ -19,7 +21,7 @@ from workbench.contact.profiles import lm_approximate, s1002
 from workbench.params import ParameterError
 from workbench.track import Alignment, Curve, Tangent, Transition
 
-GP = ob.load_guard_rail_parameters("overturning_guard_rail")
+GP = devices.load_guard_rail_parameters("overturning_guard_rail")
 GR = GP.guard_rail
 HZ = GP.hertz()
 C_H = HZ.C_H
@@ -30,12 +32,12 @@ GAUGE = 1.435
 S_MID = 50.0
 
 # right-hand guard rail on a straight track (the straight track makes the track frame the global one)
-FEATS = ob.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, HZ, GR.friction,
+FEATS = devices.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, HZ, GR.friction,
                                back_to_back=B2B, flange_thickness=GP.flange_back.flange_thickness,
                                head_radius=GR.head_radius, head_width=GR.head_width)
 OBS = ob.ObstacleSet(FEATS)
 # the same head as a rounded box (yaw neglected there): the geometry tests run on both shapes
-OBS_BOX = ob.ObstacleSet(ob.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, HZ,
+OBS_BOX = ob.ObstacleSet(devices.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, HZ,
                                                 GR.friction, back_to_back=B2B, shape="box",
                                                 flange_thickness=GP.flange_back.flange_thickness,
                                                 head_radius=GR.head_radius, head_width=GR.head_width))
@@ -153,7 +155,7 @@ def test_hertz_constant_matches_a_hand_computation_for_the_stated_radii():
     assert HZ.C_H == pytest.approx(hand, rel=1e-7)
     # (the spline's 5e-9 and brentq's 1e-15 in e^2, amplified by dC_H/d(e^2) near e^2 = 0.996: well below 1e-7)
     # and a circular case (A = B = 2.5 1/m): a sphere on a plane, C_H = (4/3) E* sqrt(R), R = 1/(A + B)
-    circ = ob.guard_rail_hertz_coefficient(0.2, 0.4, 0.4)
+    circ = devices.guard_rail_hertz_coefficient(0.2, 0.4, 0.4)
     R_eff = 0.2
     assert circ.C_H == pytest.approx(4.0 / 3.0 * E_star * math.sqrt(R_eff), rel=1e-9)   # kappa = 4/3 at a spline node
 
@@ -354,7 +356,7 @@ def test_bad_input_names_the_parameter():
         args = dict(track=GAUGE, side="right", s_start=0.0, s_end=100.0, clearance_m=0.01, height_m=0.015,
                     support_stiffness=K_GR, hertz_coefficient=C_H)
         args.update(kw)
-        return ob.guard_rail_features(**args)
+        return devices.guard_rail_features(**args)
 
     assert name_of(lambda: feats(clearance_m=-0.001)) == "clearance"
     assert name_of(lambda: feats(height_m=0.08)) == "height"
@@ -367,7 +369,7 @@ def test_bad_input_names_the_parameter():
     assert name_of(lambda: feats(s_end=-1.0)) == "s_end"
     assert name_of(lambda: ob.ContactLaw("guard_rail", K=C_H, n=1.0)) == "n"
     assert name_of(lambda: ob.ContactLaw("linear", K=1e8, support_stiffness=1e8)) == "support_stiffness"
-    assert name_of(lambda: ob.guard_rail_hertz_coefficient(0.47, -0.02, 0.013)) == "flange_back_radius"
+    assert name_of(lambda: devices.guard_rail_hertz_coefficient(0.47, -0.02, 0.013)) == "flange_back_radius"
     assert name_of(lambda: ob.flange_back_candidate(0, "up", 0.75, 0.46)) == "side"
     assert name_of(lambda: ob.flange_back_geometry(GP)) == "profile"
 
@@ -378,16 +380,16 @@ def test_parameter_file_errors(tmp_path):
     bad.write_text(text.replace('clearance = { value = 10, unit = "mm", source', 'clearance = { value = 10, '
                                 'unit = "mm", sauce'))
     with pytest.raises(ob.ObstacleParameterFileError):
-        ob.load_guard_rail_parameters(bad)
+        devices.load_guard_rail_parameters(bad)
     bad.write_text(text.replace('value = 10, unit = "mm"', 'value = -10, unit = "mm"', 1))
     with pytest.raises(ParameterError):
-        ob.load_guard_rail_parameters(bad)
+        devices.load_guard_rail_parameters(bad)
 
 
 def test_dissipated_power_is_damping_and_friction_only():
     # elastic + dissipated = work taken from the body: damping c ddelta^2 and friction mu F_n |v_t| (saturated)
     c = 2e5
-    (f,) = ob.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, C_H, GR.friction,
+    (f,) = devices.guard_rail_features(GAUGE, "right", 0.0, 100.0, GR.clearance, GR.height, K_GR, C_H, GR.friction,
                                   damping=c)
     obs = ob.ObstacleSet((f,))
     cand = CANDS.candidates[I_BACK_R]
@@ -403,7 +405,7 @@ def test_dissipated_power_is_damping_and_friction_only():
 
 
 def test_push_demo_follows_the_closed_form_law_on_the_flat_face():
-    df = ob.guard_rail_push(shifts_m=[0.0, GR.clearance - 1e-5, GR.clearance + 1e-4, GR.clearance + 5e-4])
+    df = devices.guard_rail_push(shifts_m=[0.0, GR.clearance - 1e-5, GR.clearance + 1e-4, GR.clearance + 5e-4])
     assert (df["force_y_N"].iloc[:2] == 0.0).all()
     on = df.iloc[2:]
     # the penetration carries the round-off of 0.69 m coordinates (~1e-16 m of 1e-4 m)
@@ -412,9 +414,9 @@ def test_push_demo_follows_the_closed_form_law_on_the_flat_face():
     assert (on["contacts"] == "right_flange_back").all()
     assert np.allclose(on["contact_height_m"], GR.height, atol=1e-12)
     # the mirror image on the left rail gives the same magnitudes
-    left = ob.guard_rail_push(shifts_m=[GR.clearance + 5e-4], side="left")
+    left = devices.guard_rail_push(shifts_m=[GR.clearance + 5e-4], side="left")
     assert left["force_y_N"].iloc[0] == pytest.approx(on["force_y_N"].iloc[-1], rel=1e-12)
     # a guarded wheel lifted beyond flange height plus H_gt is not held any more
-    high = ob.guard_rail_push(shifts_m=[GR.clearance + 5e-4], roll_rad=0.04)
+    high = devices.guard_rail_push(shifts_m=[GR.clearance + 5e-4], roll_rad=0.04)
     assert high["guarded_wheel_lift_m"].iloc[0] > 0.028 + GR.height + GR.head_radius
     assert high["force_y_N"].iloc[0] == 0.0
