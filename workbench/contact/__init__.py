@@ -1,11 +1,14 @@
-"""Wheel-rail and impact contact: profiles, contact geometry, normal and creep forces, impact laws.
+"""Wheel-rail and impact contact: profiles, contact geometry, normal and creep forces, impact laws, obstacles.
 
 Modules: ``profiles`` (wheel and rail profiles), ``geometry`` (contact tables),
 ``conicity``, ``hertz`` (elliptical Hertz contact), ``creep`` (Kalker, Polach,
 Shen-Hedrick-Elkins, FASTSIM), ``steady`` (one wheelset at a prescribed state), ``yaw`` (3-D contact
-search of a yawed wheelset: how much the zero-yaw tables miss), ``obstacles`` (track-mounted features and candidate contact points on bodies: sleepers, fasteners, rails, ballast, walls, guard rails on the flange back; one mechanism)
-and ``impact`` (Lankarani-Nikravesh and Flores impact laws, Hertz point contact
-with regularized Coulomb friction).
+search of a yawed wheelset: how much the zero-yaw tables miss), ``impact`` (Lankarani-Nikravesh and
+Flores impact laws, Hertz point contact with regularized Coulomb friction) and the package
+``obstacles`` (post-derailment contact: track-mounted features -- sleepers, fastenings, rails, walls,
+guard-rail heads -- against candidate shapes on bodies, and the ballast bed; one module per job,
+listed in its docstring; physics in ``docs/physics/obstacle_contact.md``). Devices that add
+obstacle features, such as the guard rail, are the higher layer :mod:`workbench.devices`.
 
 Conventions of this layer (beyond the workbench's SI / x-forward-y-left-z-up):
 
