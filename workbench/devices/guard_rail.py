@@ -45,6 +45,7 @@ from ..contact.obstacles import (DATA_DIR, N_OUT, N_WORK, OUT_ENERGY, OUT_FYG, O
 from ..contact.obstacles.features import checked_extent
 from ..track.alignment import Alignment, Tangent
 
+
 @dataclass(frozen=True)
 class GuardRail:
     r"""A guard rail inside a running rail, touching the back of the wheel flange.

@@ -23,6 +23,7 @@ import numpy as np
 from ... import params as _p
 from .layout import C_AX, C_AZ, C_BALLAST, C_BODY, C_H, C_PX, C_PZ, C_R, C_RHO, N_CCOL
 
+
 @dataclass(frozen=True)
 class ContactCandidate:
     """A potential contact on a body: a rounded point, torus or cylinder.
@@ -342,4 +343,3 @@ def flange_back_candidate(body: int, side: str, tape_circle_y: float, r0: float,
     y_c = tape_circle_y + toward_flange * (back.face_offset - back.rounding)
     return ContactCandidate(body, (0.0, y_c, 0.0), (0.0, 1.0, 0.0), radius=r0 + back.edge_height, half_width=0.0,
                             rounding=back.rounding, ballast=False, name=f"{side}_flange_back")
-

@@ -26,6 +26,7 @@ from .layout import (F_DEPTH, F_GROUP, F_INDEX, F_KIND, F_NS, F_NY, F_NZ, F_PS, 
                      F_Y0, F_Y1, F_Z0, F_Z1, FEATURE_KINDS, KIND_BOX, KIND_LINE, KIND_PLANE, N_FCOL)
 from .laws import ContactLaw
 
+
 def checked_extent(lo_name, lo, hi_name, hi, unit="m"):
     """``(lo, hi)`` as floats, or a ParameterError naming ``hi_name`` unless both are finite and hi > lo."""
     a = _p.finite(lo_name, lo, unit)
@@ -234,4 +235,3 @@ def feature(kind: str, **kwargs):
     """Build a feature by kind name: ``feature("box", s_start=..., ...)``, ``"plane"`` or ``"line"``."""
     _p.choice("kind", kind, FEATURE_KINDS)
     return {"box": BoxFeature, "plane": PlaneFeature, "line": LineFeature}[kind](**kwargs)
-

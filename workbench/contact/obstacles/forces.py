@@ -36,6 +36,7 @@ from .layout import (B_C, B_CD, B_E, B_HALF_LEN, B_MU, B_ON, B_RHO, B_RMIN, B_SH
 from .narrow_phase import box_gap, line_gap, lowest_point, plane_gap
 from .obstacle_set import ObstacleSet, new_contact_state
 
+
 @numba.njit(cache=True)
 def _find_slot(state, ci, fi):
     for k in range(state.shape[1]):

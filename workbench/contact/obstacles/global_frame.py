@@ -184,4 +184,3 @@ def obstacle_forces(align_tables, tables, cand, body_pos, body_rot, body_vel, bo
         row[OUT_MXG] = Q[0, 0] * ms + Q[0, 1] * my + Q[0, 2] * mz + ry * Fz - rz * Fy
         row[OUT_MYG] = Q[1, 0] * ms + Q[1, 1] * my + Q[1, 2] * mz + rz * Fx - rx * Fz
         row[OUT_MZG] = Q[2, 0] * ms + Q[2, 1] * my + Q[2, 2] * mz + rx * Fy - ry * Fx
-

@@ -340,4 +340,3 @@ def elastic_energy(f, delta):
         return guard_rail_energy(delta, f[F_K], f[F_KSUP])
     nn = f[F_N]
     return f[F_K] * delta ** (nn + 1.0) / (nn + 1.0)
-

@@ -487,4 +487,3 @@ def plane_gap(f, Cs, Cy, Cz, As, Ay, Az, R, h, rho):
     ry = qy - Cy
     rz = qz - Cz
     return gap, ns, ny, nz, qs, qy, qz, ns, ny, nz, ry * nz - rz * ny, rz * ns - rs * nz, rs * ny - ry * ns
-

@@ -149,5 +149,3 @@ def new_contact_state(n_candidates: int) -> np.ndarray:
     st[:, :, SLOT_FEATURE] = -1.0
     st[:, :, SLOT_EVENT] = -1.0
     return st
-
-

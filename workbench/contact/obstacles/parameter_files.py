@@ -78,4 +78,3 @@ def read_parameter_sections(path: Path, sections: dict) -> tuple:
         except TypeError as exc:
             raise ObstacleParameterFileError(f"parameter file {str(path)!r}: [{section}] {exc}") from None
     return doc, built, tuple(sources)
-

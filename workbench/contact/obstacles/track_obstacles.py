@@ -27,6 +27,7 @@ from .laws import BallastLaw, ContactLaw
 from .obstacle_set import ObstacleSet
 from .parameter_files import DATA_DIR, ObstacleParameterFileError, read_parameter_sections
 
+
 @dataclass(frozen=True)
 class SleeperBody:
     """What the obstacle layer needs beyond :class:`workbench.track.SleeperGeometry`.
@@ -254,4 +255,3 @@ def guidance_rail_features(gauge: float, params: ObstacleParameters, s_start: fl
     return tuple(BoxFeature(a, b, yr - 0.5 * rh.width, yr + 0.5 * rh.width, z_top - rh.height, z_top,
                             params.guidance_law, rh.edge_radius, "guidance_rail", side)
                  for side, yr in ((0, y_rail), (1, -y_rail)))
-
