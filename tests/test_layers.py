@@ -24,7 +24,9 @@ PACKAGE = ROOT / "workbench"
 
 #: lowest first; the packages of one entry are peers (neither imports the other)
 LAYERS = (
-    ("workbench", "workbench.params", "workbench.config"),   # the package (version), validation, settings
+    ("workbench.compile_cache",),              # the signed compiled cache, installed by the package first
+    ("workbench",),                            # the package (version)
+    ("workbench.params", "workbench.config"),  # validation, data files, units, provenance; settings
     ("workbench.kernels",),                    # generated kernels and their registry
     ("workbench.fem", "workbench.track"),      # beam / plate FE; alignment, structure, flexible track
     ("workbench.ltd",),                        # longitudinal dynamics and its draft-gear curves
@@ -44,32 +46,7 @@ LAYERS = (
 #: higher one or to a peer), "private" (``from m import _name`` across modules, or ``m._name`` /
 #: ``obj._name`` reaching a private defined only in another module), "cycle" (an import circle: its
 #: modules, sorted, the first as the module).
-KNOWN_VIOLATIONS = {
-    ("workbench.solve.builder", "cycle", "workbench.solve.run"):
-        "lead (solve rewrite): builder._relax imports run.evaluate; solve/evaluate.py takes Evaluation, evaluate",
-    ("workbench.solve.elements.buffer_pair", "private", "SystemBuilder._common/_add_row"):
-        "lead (solve rewrite): the element adders get a public SystemBuilder.new_row / append_row",
-    ("workbench.solve.elements.centre_coupler", "private", "SystemBuilder._common/_add_row"):
-        "lead (solve rewrite): as buffer_pair",
-    ("workbench.solve.elements.drawbar", "private", "SystemBuilder._common/_add_row"):
-        "lead (solve rewrite): as buffer_pair",
-    ("workbench.solve.elements.overturning_coupler", "private", "SystemBuilder._common/_add_row"):
-        "lead (solve rewrite): as buffer_pair",
-    ("workbench.solve.elements.screw_coupler", "private", "SystemBuilder._common/_add_row"):
-        "lead (solve rewrite): as buffer_pair",
-    ("workbench.solve.builder", "private", "workbench.params._as_float"):
-        "params engineer (one reader for params): _as_float becomes a public name of workbench.params",
-    ("workbench.solve.run", "private", "workbench.params._as_float"):
-        "params engineer: as solve.builder",
-    ("workbench.contact.hertz", "private", "workbench.params._as_float"):
-        "params engineer: as solve.builder",
-    ("workbench.contact.steady", "private", "workbench.params._as_float"):
-        "params engineer: as solve.builder",
-    ("workbench.contact.obstacles", "private", "workbench.params._as_float"):
-        "params engineer: as solve.builder (and contact/obstacles.py is being split into a package)",
-    ("workbench.failures.axle_journal", "private", "workbench.params._as_float"):
-        "params engineer: as solve.builder",
-}
+KNOWN_VIOLATIONS: dict = {}
 
 
 def _module_name(path: Path) -> str:

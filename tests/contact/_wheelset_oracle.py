@@ -52,6 +52,8 @@ derailed freight wagon, tare and laden, against full-scale tests.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import math
 from dataclasses import dataclass
 
@@ -133,6 +135,12 @@ class WheelsetShare:
         Lateral half-distance of the two springs [m], > 0.
     """
 
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"obstacles": None, "wheelset_mass": "mass", "roll_inertia": "inertia",
+                                       "spin_inertia": "inertia", "sprung_mass": "mass", "r0": "length",
+                                       "back_to_back": "length", "suspension_stiffness": "stiffness",
+                                       "suspension_damping": "damping", "suspension_semi_spacing": "length"}
+
     obstacles: str
     wheelset_mass: float
     roll_inertia: float
@@ -172,7 +180,7 @@ class WheelsetShare:
                              self.suspension_semi_spacing)
 
 
-_SHARES_FILE = ob.DATA_DIR / "demo_vehicles.toml"
+_SHARES_FILE = _p.data_path("obstacles", "demo_vehicles")
 
 
 def available_wheelset_shares() -> list:
@@ -185,7 +193,7 @@ def load_wheelset_share(name: str) -> WheelsetShare:
     """Wheelset share ``name`` from ``data/obstacles/demo_vehicles.toml`` (``x2000_power_car``, ``c80_tare``, ...)."""
     known = available_wheelset_shares()
     _p.choice("name", name, tuple(known))
-    _doc, built, _src = ob.read_parameter_sections(_SHARES_FILE, {name: WheelsetShare})
+    _doc, built, _src = ob.read_parameter_sections(_SHARES_FILE, {name: WheelsetShare}, others="ignore")
     return built[name]
 
 

@@ -376,7 +376,7 @@ def test_bad_input_names_the_parameter():
 
 def test_parameter_file_errors(tmp_path):
     bad = tmp_path / "gr.toml"
-    text = (ob.DATA_DIR / "overturning_guard_rail.toml").read_text()
+    text = ob.parameter_file("overturning_guard_rail").read_text()
     bad.write_text(text.replace('clearance = { value = 10, unit = "mm", source', 'clearance = { value = 10, '
                                 'unit = "mm", sauce'))
     with pytest.raises(ob.ObstacleParameterFileError):

@@ -501,7 +501,7 @@ def curvatures_from_radii(R_wheel_rolling: float, R_wheel_lateral: float, R_rail
     rho = []
     for name, R in (("R_wheel_rolling", R_wheel_rolling), ("R_wheel_lateral", R_wheel_lateral),
                     ("R_rail_rolling", R_rail_rolling), ("R_rail_lateral", R_rail_lateral)):
-        x = _p._as_float(name, R, "m")
+        x = _p.real(name, R, "m")
         if x == 0.0:
             raise _p.ParameterError(name, R, "non-zero (use math.inf for a flat direction)", "m")
         rho.append(0.0 if math.isinf(x) else 1.0 / x)

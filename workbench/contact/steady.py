@@ -184,7 +184,7 @@ def _friction_pair(friction) -> tuple[float, float]:
     out = []
     for v in pair:
         try:
-            x = _p._as_float("friction", v, "-")
+            x = _p.real("friction", v, "-")
         except ParameterError:
             raise ParameterError("friction", friction, allowed, "-") from None
         if not (math.isfinite(x) and x >= 0.0):

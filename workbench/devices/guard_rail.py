@@ -28,20 +28,21 @@ Johnson, K.L. (1985). Contact Mechanics, ch. 4 (Hertz constant of the guard-rail
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import math
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from .. import params as _p
 from ..contact.hertz import STEEL, ContactMaterial, curvatures_from_radii, ellipse_coefficients, hertz_stiffness
-from ..contact.obstacles import (DATA_DIR, N_OUT, N_WORK, OUT_ENERGY, OUT_FYG, OUT_FZG, OUT_MAX_PEN, OUT_MXG,
+from ..contact.obstacles import (N_OUT, N_WORK, OUT_ENERGY, OUT_FYG, OUT_FZG, OUT_MAX_PEN, OUT_MXG,
                                  OUT_MZG, OUT_N_ACTIVE, BoxFeature, CandidateSet, ContactCandidate, ContactLaw,
                                  FlangeBackGeometry, LineFeature, ObstacleParameterFileError, ObstacleSet,
                                  flange_back_candidate, guard_rail_force, new_contact_state, obstacle_forces,
-                                 read_parameter_sections, series_hertz_split, wheel_candidates)
+                                 parameter_file, read_parameter_sections, series_hertz_split, wheel_candidates)
 from ..contact.obstacles.features import checked_extent
 from ..track.alignment import Alignment, Tangent
 
@@ -108,6 +109,11 @@ class GuardRail:
     parameters" and eqs. (1)-(2).
     """
 
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"clearance": "length", "height": "length", "support_stiffness": "stiffness",
+                                       "head_radius": "length", "head_width": "length", "friction": "dimensionless",
+                                       "damping": "damping", "v_friction": "velocity"}
+
     clearance: float = 0.010
     height: float = 0.015
     support_stiffness: float = 250e6
@@ -120,7 +126,7 @@ class GuardRail:
     def __post_init__(self):
         _p.in_range("clearance", self.clearance, 0.0, 0.1, unit="m")
         _p.in_range("height", self.height, 0.0, 0.06, unit="m")
-        ks = _p._as_float("support_stiffness", self.support_stiffness, "N/m")
+        ks = _p.real("support_stiffness", self.support_stiffness, "N/m")
         if not ks > 0.0:
             raise _p.ParameterError("support_stiffness", self.support_stiffness, "> 0 (math.inf: rigid)", "N/m")
         _p.positive("head_radius", self.head_radius, "m")
@@ -207,7 +213,7 @@ def guard_rail_hertz_coefficient(wheel_rolling_radius: float, flange_back_radius
         raise _p.ParameterError("material", material, "a ContactMaterial")
     _p.positive("wheel_rolling_radius", wheel_rolling_radius, "m")
     _p.positive("head_radius", head_radius, "m")
-    rb = _p._as_float("flange_back_radius", flange_back_radius, "m")
+    rb = _p.real("flange_back_radius", flange_back_radius, "m")
     if not rb > 0.0:
         raise _p.ParameterError("flange_back_radius", flange_back_radius, "> 0 (math.inf: flat)", "m")
     A, B = curvatures_from_radii(float(wheel_rolling_radius), rb, float(head_radius))
@@ -321,6 +327,9 @@ class GuardRailWheelset:
         Back-to-back distance of the wheels [m], in [0.9, 1.7].
     """
 
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"wheel_radius": "length", "back_to_back": "length"}
+
     wheel_radius: float = 0.46
     back_to_back: float = 1.360
 
@@ -390,15 +399,8 @@ def load_guard_rail_parameters(name_or_path="overturning_guard_rail") -> GuardRa
     ParameterError
         For a value outside its range (names the parameter).
     """
-    p = Path(name_or_path)
-    if p.suffix != ".toml" and not p.exists():
-        p = DATA_DIR / f"{name_or_path}.toml"
-    if not p.exists():
-        raise ObstacleParameterFileError(f"guard-rail parameter file {str(p)!r} does not exist")
+    p = parameter_file(name_or_path)
     doc, built, sources = read_parameter_sections(p, _GUARD_SECTIONS)
-    extra = set(doc) - set(_GUARD_SECTIONS) - {"title"}
-    if extra:
-        raise ObstacleParameterFileError(f"guard-rail parameter file {str(p)!r}: unknown sections {sorted(extra)}")
     return GuardRailParameters(name=p.stem, title=str(doc.get("title", p.stem)), sources=sources, path=str(p),
                                **built)
 

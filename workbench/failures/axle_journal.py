@@ -166,7 +166,7 @@ class AxleJournalFailure:
         for name in ("play_vertical_m", "play_longitudinal_m"):
             v = getattr(self, name)
             if v is not None:
-                x = _p._as_float(name, v, "m")
+                x = _p.real(name, v, "m")
                 if not (x >= 0.0 and math.isfinite(x)):
                     raise _p.ParameterError(name, v, "a finite play >= 0 (or None: the template's clearance)", "m")
         _p.non_negative("mu_at", self.mu_at)

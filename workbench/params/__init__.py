@@ -35,8 +35,6 @@ from .sourced import Source, Sourced, SourcedRecord
 from .units import SI_UNIT, UNITS, UnitError, to_si
 from .validate import ParameterError, choice, finite, in_range, non_negative, positive, real
 
-#: the former private name of :func:`real`, still called as ``params._as_float`` by a few modules
-_as_float = real
 
 __all__ = [
     "ParameterError", "choice", "finite", "in_range", "non_negative", "positive", "real",

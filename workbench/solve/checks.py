@@ -41,7 +41,7 @@ def axis_index(name: str, value) -> int:
 
 def clearance(name: str, value) -> float:
     """A clearance or stroke [m], >= 0 (``math.inf``: no stop on that side)."""
-    x = _p._as_float(name, value, "m")
+    x = _p.real(name, value, "m")
     if not (x >= 0.0):
         raise _p.ParameterError(name, value, ">= 0 (math.inf: no stop on that side)", "m")
     return x

@@ -71,6 +71,10 @@ from __future__ import annotations
 
 import numpy as np
 
+# [m] regularizes |P_j - P_i| of line elements (length sqrt(|D|^2 + eps^2)); one value for the engine and the
+# Python reference evaluators (workbench.coupling.evaluate)
+from ..kernels.regularisation import EPS_LENGTH  # noqa: F401
+
 BODY_STATES = 13
 R_OFF, Q_OFF, V_OFF, W_OFF = 0, 3, 7, 10
 
@@ -127,7 +131,6 @@ A_ELASTIC = 0   # elastic energy of the conservative element parts [J]
 N_ACC = 1
 
 TRACK_WINDOW = 10.0  # [m] projection search half-window around the previous arc length
-EPS_LENGTH = 1e-9    # [m] regularizes |P_j - P_i| of line elements (length sqrt(|D|^2 + eps^2)); far below any rod
 EPS_TWIST = 1e-12    # [-] regularizes the twist gradient at a relative half-turn normal to the bar axis
 
 # body table columns

@@ -168,7 +168,7 @@ def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | Non
     t_end = _p.positive("t_end", t_end, "s")
     _p.choice("method", method, METHODS)
     rate = _p.positive("output_rate_hz", output_rate_hz, "Hz")
-    energy_factor = _p._as_float("energy_factor", energy_factor, "")
+    energy_factor = _p.real("energy_factor", energy_factor, "")
     if not energy_factor > 0.0:
         raise _p.ParameterError("energy_factor", energy_factor, "> 0 (math.inf: no runaway check)")
     if method == "rk4":

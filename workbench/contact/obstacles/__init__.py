@@ -56,7 +56,7 @@ from .layout import (B_C, B_CD, B_E, B_HALF_LEN, B_MU, B_ON, B_RHO, B_RMIN, B_SH
                      OUT_N_ACTIVE, OUT_NAMES, OUT_NORMAL_SUM, OUT_OVERFLOW, OUT_S, OUT_SINKAGE, OUT_Y, OUT_Z,
                      SLOT_EVENT, SLOT_FEATURE, SLOT_FORCE, SLOT_TOUCHED, SLOT_V0)
 from .obstacle_set import ObstacleSet, new_contact_state
-from .parameter_files import DATA_DIR, UNIT_FACTORS, ObstacleParameterFileError, read_parameter_sections
+from .parameter_files import ObstacleParameterFileError, parameter_file, read_parameter_sections
 from .track_obstacles import (FastenerEnvelope, ObstacleParameters, RailHeadBox, SleeperBody,
                               available_obstacle_parameters, guidance_rail_features, load_obstacle_parameters,
                               track_obstacles)
@@ -69,7 +69,7 @@ __all__ = [
     "ObstacleSet", "new_contact_state",
     "SleeperBody", "FastenerEnvelope", "RailHeadBox", "ObstacleParameters", "load_obstacle_parameters",
     "available_obstacle_parameters", "track_obstacles", "guidance_rail_features",
-    "DATA_DIR", "UNIT_FACTORS", "ObstacleParameterFileError", "read_parameter_sections",
+    "ObstacleParameterFileError", "parameter_file", "read_parameter_sections",
     # compiled entry points
     "candidate_forces", "evaluate_candidate", "global_to_track", "obstacle_forces", "N_WORK",
     "series_hertz_split", "guard_rail_force", "guard_rail_energy",

@@ -15,6 +15,8 @@ ref. 17, ``../shared/papers``). S1002 and EN 13715 wheel profile dimensions.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import math
 from dataclasses import dataclass, field
 
@@ -131,6 +133,11 @@ class WheelGeometry:
         Rounding of the tread cylinder [m].
     """
 
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"flange_height": "length", "flange_tip_radius": "length",
+                                       "flange_tip_offset": "length", "tread_half_width": "length",
+                                       "tread_centre_offset": "length", "tread_edge_radius": "length"}
+
     flange_height: float = 0.028
     flange_tip_radius: float = 0.012
     flange_tip_offset: float = 0.055
@@ -225,6 +232,10 @@ class FlangeBackGeometry:
     :func:`flange_back_geometry` computes all five from a wheel profile; the
     defaults are its S1002 values.
     """
+
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"face_offset": "length", "edge_height": "length", "rounding": "length",
+                                       "profile_radius": "length", "flange_thickness": "length"}
 
     face_offset: float = 0.070
     edge_height: float = 0.009519259302

@@ -20,6 +20,8 @@ The ballast bed's sources are listed in :class:`BallastLaw`.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import math
 from dataclasses import dataclass
 
@@ -80,6 +82,11 @@ class ContactLaw:
     (guard rail: Hertz normal force, Coulomb friction, 250 MN/m support).
     """
 
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"kind": None, "K": ("stiffness", "Hertz constant"), "n": "dimensionless",
+                                       "e": "dimensionless", "c": "damping", "mu": "dimensionless",
+                                       "v_min": "velocity", "v_friction": "velocity", "support_stiffness": "stiffness"}
+
     kind: str
     K: float
     n: float = 1.0
@@ -103,7 +110,7 @@ class ContactLaw:
         if self.kind not in ("linear", "guard_rail") and self.c != 0.0:
             raise _p.ParameterError("c", self.c, "0 unless kind = 'linear' or 'guard_rail' (the hysteresis laws "
                                     "damp through e)", "N s/m")
-        ks = _p._as_float("support_stiffness", self.support_stiffness, "N/m")
+        ks = _p.real("support_stiffness", self.support_stiffness, "N/m")
         if self.kind == "guard_rail":
             if not ks > 0.0:
                 raise _p.ParameterError("support_stiffness", self.support_stiffness,
@@ -178,6 +185,13 @@ class BallastLaw:
     on deformable ground: Wong (2008), ch. 2. Inertial drag in granular
     media: Katsuragi & Durian (2007). Flores et al. (2011) for the hysteresis.
     """
+
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"surface_below_sleeper_top": "length", "shoulder_width": "length",
+                                       "shoulder_slope": "dimensionless", "bedding_modulus": "bedding modulus",
+                                       "e": "dimensionless", "v_min": "velocity", "mu": "dimensionless",
+                                       "v_friction": "velocity", "density": "density",
+                                       "drag_coefficient": "dimensionless", "min_radius": "length"}
 
     surface_below_sleeper_top: float = 0.02
     shoulder_width: float = 0.40

@@ -15,9 +15,9 @@ Esveld, C. (2001). Modern Railway Track, 2nd ed., MRT-Productions, sec. 7 (balla
 
 from __future__ import annotations
 
-import tomllib
+from typing import ClassVar
+
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from ... import params as _p
 from ...track.structure import TrackStructure
@@ -25,7 +25,7 @@ from .candidates import WheelGeometry
 from .features import BoxFeature, checked_extent
 from .laws import BallastLaw, ContactLaw
 from .obstacle_set import ObstacleSet
-from .parameter_files import DATA_DIR, ObstacleParameterFileError, read_parameter_sections
+from .parameter_files import KIND, ObstacleParameterFileError, parameter_file, read_parameter_sections
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,9 @@ class SleeperBody:
     edge_radius : float
         Rounding of the sleeper's edges [m], >= 0.
     """
+
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"height": "length", "edge_radius": "length"}
 
     height: float = 0.20
     edge_radius: float = 0.01
@@ -64,6 +67,10 @@ class FastenerEnvelope:
     edge_radius : float
         Rounding [m], >= 0.
     """
+
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"length": "length", "inner_offset": "length", "outer_offset": "length",
+                                       "height": "length", "edge_radius": "length"}
 
     length: float = 0.08
     inner_offset: float = 0.05
@@ -97,6 +104,10 @@ class RailHeadBox:
     edge_radius : float
         Corner rounding [m], >= 0 (60E1 gauge corner: 0.013).
     """
+
+    #: quantity of each field in a data file (params.record_table: units checked and converted to SI)
+    FILE_QUANTITIES: ClassVar[dict] = {"width": "length", "height": "length", "top_below_rail_top": "length",
+                                       "edge_radius": "length"}
 
     width: float = 0.072
     height: float = 0.172
@@ -153,8 +164,8 @@ class ObstacleParameters(_p.SourcedRecord):
 
 
 def available_obstacle_parameters() -> list:
-    """Names of the obstacle parameter sets in ``data/obstacles/``."""
-    return sorted(p.stem for p in DATA_DIR.glob("*.toml") if "track" in tomllib.loads(p.read_text("utf-8")))
+    """Names of the obstacle parameter sets in ``data/obstacles/`` (those naming a ``track``)."""
+    return [n for n in _p.available(KIND) if "track" in _p.load_toml(parameter_file(n))]
 
 
 def load_obstacle_parameters(name_or_path) -> ObstacleParameters:
@@ -167,19 +178,10 @@ def load_obstacle_parameters(name_or_path) -> ObstacleParameters:
     ParameterError
         For a value outside its range (names the parameter).
     """
-    p = Path(name_or_path)
-    if p.suffix != ".toml" and not p.exists():
-        p = DATA_DIR / f"{name_or_path}.toml"
-    if not p.exists():
-        raise ObstacleParameterFileError(f"obstacle parameter file {str(p)!r} does not exist; built-in sets: "
-                                         f"{available_obstacle_parameters()}")
-    doc, built, sources = read_parameter_sections(p, _OBSTACLE_SECTIONS)
-    extra = set(doc) - set(_OBSTACLE_SECTIONS) - {"title", "track"}
-    if extra:
-        raise ObstacleParameterFileError(f"obstacle parameter file {str(p)!r}: unknown sections {sorted(extra)}")
+    p = parameter_file(name_or_path)
+    doc, built, sources = read_parameter_sections(p, _OBSTACLE_SECTIONS, top=("title", "track"))
     if not isinstance(doc.get("track"), str):
-        raise ObstacleParameterFileError(f"obstacle parameter file {str(p)!r}: top-level 'track' (name of a "
-                                         f"data/track set) is missing")
+        raise ObstacleParameterFileError.at(p, ("track",), "missing: the name of a data/track set")
     return ObstacleParameters(name=p.stem, title=str(doc.get("title", p.stem)), track=doc["track"],
                               sources=sources, path=str(p), **built)
 
