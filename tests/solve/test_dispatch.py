@@ -88,12 +88,13 @@ def test_rows_hold_the_records_kernel_parameters_by_name():
     b = SystemBuilder()
     b.add_body("a", 4e4, (1e5, 1e6, 1e6), r0=(0.0, 0.0, 1.8))
     b.add_body("c", 4e4, (1e5, 1e6, 1e6), r0=(-26.0, 0.0, 1.8))
-    b.add_buffer_pair("bp", "a", (-13.0, 0.875, -0.7), "c", (13.0, 0.875, -0.7), pair=cs.left)
+    b.add_buffer_pair("bp", "a", (-13.0, 0.875, -0.7), "c", (13.0, 0.875, -0.7), pair=cs.pair("left"))
     b.add_overturning_coupler("oc", "a", (-13.0, 0.0, -0.7), "c", (13.0, 0.0, -0.7), coupler=oc)
     system = b.build()
     row = system.arrays.bp_f[system.elements["bp"].row]
-    force = kernels.get(cs.left.kernel_names[1])
-    assert tuple(row[buffer_pair.FLOATS[p]] for p in force.params) == force.parameter_values(cs.left)
+    pair = cs.pair("left")
+    force = kernels.get(pair.kernel_names[1])
+    assert tuple(row[buffer_pair.FLOATS[p]] for p in force.params) == force.parameter_values(pair)
     row = system.arrays.oc_f[system.elements["oc"].row]
     force = kernels.get("overturning_coupler_force")
     assert tuple(row[overturning_coupler.FLOATS[p]] for p in force.params) == force.parameter_values(oc)
