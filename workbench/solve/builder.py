@@ -257,7 +257,8 @@ class SystemBuilder:
             raise _p.ParameterError(f"{name}.q0", tuple(q0), "a unit quaternion (|q| = 1 within 1e-6)")
         self._bodies.append(_Body(name, _p.positive(f"{name}.mass", mass, "kg"), _inertia(f"{name}.inertia", inertia),
                                   checks.vector(f"{name}.r0", r0, 3, "m"), q / np.linalg.norm(q),
-                                  checks.vector(f"{name}.v0", v0, 3, "m/s"), checks.vector(f"{name}.omega0", omega0, 3, "rad/s")))
+                                  checks.vector(f"{name}.v0", v0, 3, "m/s"),
+                                  checks.vector(f"{name}.omega0", omega0, 3, "rad/s")))
         return len(self._bodies) - 1
 
     def initial_pose(self, body) -> tuple[np.ndarray, np.ndarray]:

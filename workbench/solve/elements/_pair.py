@@ -45,7 +45,7 @@ STOP_NODE_SPAN = 1.0
 N_PAIR_SCRATCH = 6   # columns of Work.pair (the longest kernel array output: 6 deflections)
 N_PAIR_ROWS = 6      # rows of Work.pair (most array outputs of one kernel pair: q, qdot, F1, M1, M2)
 #: the run scratch every inter-vehicle type shares (evaluate argument "W.pair")
-WORK_ARRAYS = (("pair", "np.ndarray", "(N_PAIR_ROWS, N_PAIR_SCRATCH) array outputs of the inter-vehicle kernels (F1, M1, M2, q...)"),)
+WORK_ARRAYS = (("pair", "np.ndarray", "(N_PAIR_ROWS, N_PAIR_SCRATCH) array outputs of the inter-vehicle kernels"),)
 
 
 def work_arrays(S) -> dict:

@@ -9,9 +9,10 @@ r"""Post-derailment contact inside the engine: candidate shapes on bodies agains
 
 Model
     The whole contact model is :func:`workbench.contact.obstacles.candidate_forces`
-    (its module docstring states the geometry, the Lankarani-Nikravesh /
-    Flores / linear laws, Coulomb friction and the ballast bed with their
-    sources); this element only wires it into the engine. One element row per
+    (``docs/physics/obstacle_contact.md`` states the geometry, the
+    Lankarani-Nikravesh / Flores / linear laws, Coulomb friction and the
+    ballast bed with their sources); this element only wires it into the
+    engine. One element row per
     candidate (body i = the ground, body j = the candidate's body); the row's
     candidate is row r of ``SystemArrays.ob_cand`` (a
     :attr:`~workbench.contact.obstacles.CandidateSet.table` whose ``C_BODY``
@@ -63,11 +64,10 @@ Energy
     velocity of the body at the lowest point. The sum elastic + dissipated is
     exactly the work the forces take from the bodies: the penetration rate
     is the time derivative of the computed gap and the normal force is the
-    generalized force of that gap (``contact.obstacles``, "Conservative box
-    contact"), so rolled, yawed and spinning wheels neither gain nor lose
-    energy in the feature contacts (a wheelset rolled 0.1 rad at 8 m/s over
-    sleepers: +0.036 J against 3.3 kJ dissipated; it was +23 J when the
-    rate was taken about the true circle centre). Friction acts against the
+    generalized force of that gap (``docs/physics/obstacle_contact.md``,
+    "Conservative box contact"), so rolled, yawed and spinning wheels neither
+    gain nor lose energy in the feature contacts (a wheelset rolled 0.1 rad at
+    8 m/s over sleepers: +0.036 J against 3.3 kJ dissipated). Friction acts against the
     material slip at the same point (power <= 0), and the ballast's
     ploughing and drag carry no moment about the wheel axis, so their power
     is <= 0 too. The ballast law is still not conservative where the
@@ -159,13 +159,13 @@ TYPE = ElementType(
     "obstacle", "ob", __name__, INTS, FLOATS, OUTPUTS,
     evaluate_args=("S.track", "S.ob_tables", "S.ob_cand", "W.ob_slots", "W.ob_out", "W.ob_st", "W.ob_Q", "W.ob_vec",
                    "W.ob_fl", "W.ob_gl"),
-    system_arrays=(("ob_tables", "tuple", "contact.obstacles.ObstacleSet.tables of the System's one set (empty if none)"),
+    system_arrays=(("ob_tables", "tuple", "ObstacleSet.tables of the System's one set (an empty set if none)"),
                    ("ob_cand", "np.ndarray", "(n_obstacle_rows, N_CCOL) CandidateSet.table, C_BODY = body slot")),
-    work_arrays=(("ob_slots", "np.ndarray", "(n_cand, MAX_ACTIVE, N_SLOT) impact-velocity slots (obstacle; accepted steps only)"),
+    work_arrays=(("ob_slots", "np.ndarray", "(n_cand, MAX_ACTIVE, N_SLOT) impact-velocity slots (accepted steps)"),
                  ("ob_out", "np.ndarray", "(n_cand, N_OUT) candidate_forces output rows of the last evaluation"),
                  ("ob_st", "np.ndarray", "(N_STATE,) alignment state at a candidate's foot point"),
                  ("ob_Q", "np.ndarray", "(3, 3) track frame there (track -> global)"),
-                 ("ob_vec", "np.ndarray", "(4, 3) candidate centre (s, y, z), axis, velocity, omega in the track frame"),
+                 ("ob_vec", "np.ndarray", "(4, 3) candidate centre (s, y, z), axis, velocity, omega (track frame)"),
                  ("ob_fl", "np.ndarray", "(0, 6) feature loads (not accumulated by the engine)"),
                  ("ob_gl", "np.ndarray", "(0, 3) group loads (not accumulated by the engine)")),
     make_system_arrays=_system_arrays, make_work_arrays=_work_arrays, accepted_step="update_slots",

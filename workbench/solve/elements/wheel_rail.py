@@ -202,15 +202,14 @@ import math
 
 import numpy as np
 
+from ... import params as _p
 from ...contact import creep as _creep
 from ...contact import geometry as _geometry
 from ...contact.creep import creep_forces_kernel, kalker_coefficients
 from ...contact.geometry import (CP_ANGLE, CP_CURV_RAIL_LAT, CP_CURV_RAIL_LONG, CP_CURV_WHEEL_LAT,
                                  CP_CURV_WHEEL_LONG, CP_GAP, CP_RADIUS, CP_VALID, CP_Y, CP_Z, WH_STATUS,
-                                 WHEEL_DERAILED_FIELD_SIDE, interp_contact_2d, interp_wheel_2d)
-from ...contact.geometry import ContactTable2D
+                                 WHEEL_DERAILED_FIELD_SIDE, ContactTable2D, interp_contact_2d, interp_wheel_2d)
 from ...contact.hertz import ContactMaterial, hertz_normal_contact
-from ... import params as _p
 from .. import checks
 from .._jit import hot
 from ..element_type import ElementType, float_columns, int_columns
@@ -270,7 +269,7 @@ TYPE = ElementType(
     parameters={"mu_left": WR_MU, "mu_right": WR_MU + 1, "normal_damping": WR_CN,
                 "rail_removed_left": WR_RAIL_OFF, "rail_removed_right": WR_RAIL_OFF + 1},
     evaluate_args=("S.wr_contact", "S.wr_wheel", "W.wr_cp", "W.wr_wh"),
-    system_arrays=(("wr_contact", "np.ndarray", "(n_tables, ny, nphi, 2, 3, NF) stacked ContactTable2D.contact (a dummy if none)"),
+    system_arrays=(("wr_contact", "np.ndarray", "(n_tables, ny, nphi, 2, 3, NF) stacked ContactTable2D.contact"),
                    ("wr_wheel", "np.ndarray", "(n_tables, ny, nphi, 2, NW) stacked ContactTable2D.wheel")),
     work_arrays=(("wr_cp", "np.ndarray", "(2, 3, NF) one contact-table look-up (wheel_rail)"),
                  ("wr_wh", "np.ndarray", "(2, NW) one wheel-table look-up (wheel_rail)")),
