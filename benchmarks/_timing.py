@@ -70,16 +70,20 @@ def _rhs_loop(S, W, y0, y, dy, n):
 
 
 def bare_rhs_us(system, repeat: int, calls: int = 20_000) -> float:
-    """Median wall time [us] of one right-hand-side evaluation in a compiled loop at the initial state."""
+    """Median CPU time [us] of one right-hand-side evaluation in a compiled loop at the initial state.
+
+    CPU time of this process (``time.process_time``): the loop is serial, so it is the time on one core,
+    and a busy second core does not count (a shared machine).
+    """
     S, W, y = _prepare(system, None)
     y0, dy = y.copy(), np.zeros_like(y)
     _rhs_loop(S, W, y0, y, dy, 10)
     times = []
     acc = 0.0
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         acc = _rhs_loop(S, W, y0, y, dy, calls)
-        times.append((time.perf_counter() - t0) / calls * 1e6)
+        times.append((time.process_time() - t0) / calls * 1e6)
     if not np.isfinite(acc):
         raise RuntimeError("non-finite right-hand side in the timing loop")
     return statistics.median(times)

@@ -26,3 +26,9 @@ from __future__ import annotations
 import numba
 
 hot = numba.njit(cache=True, _nrt=False, error_model="numpy")
+
+inline = numba.njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+"""``@hot`` for small helpers that return many values (the attachment geometry as a tuple): inlined into the
+caller at Numba IR level, so the values stay in registers. Measured (benchmarks/bench546.py): the spring loop
+on a 24-value tuple from a separately compiled helper ran 1.5x slower than on shared scratch rows; inlined,
+it is faster than both."""

@@ -51,7 +51,7 @@ import math
 from ..kernels import get as _kernel
 from ..track.alignment import (CANT_ANGLE, CANT_ANGLE_RATE, CURVATURE, GRADE, HEADING, VERTICAL_CURVATURE, X,
                                Y, Z, track_project, track_rotation, track_state)
-from ._jit import hot
+from ._jit import hot, inline
 from .layout import (AXES, B_TRACK, BODY_I, BODY_J, BODY_STATES, EPS_LENGTH, FRAME, FRAME_GLOBAL, FRAME_J,
                      FRAME_TRACK, G_D, G_DD, G_E, G_RI, G_RJ, G_VI, G_VJ, G_WE, GROUND, GROUND_TRACK, K_F, K_M,
                      K_OMG, K_POS, K_TC, K_TD, K_TS, K_TSD, K_TT, K_TW, K_VEL, L0, POINT_I, POINT_J, Q_OFF,
@@ -173,6 +173,149 @@ def attach(it, ft, e, kin, R, TT, geo):
                                + F[fb, r, 2] * ft[e, AXES + 6 + c])
 
 
+@inline
+def _local_point(F, b, kin, px, py, pz, origin, w, vx, vy, vz):
+    """Global position and velocity of a point p fixed in frame F[b] (as :func:`_point`, returned, not stored)."""
+    rx = F[b, 0, 0] * px + F[b, 0, 1] * py + F[b, 0, 2] * pz
+    ry = F[b, 1, 0] * px + F[b, 1, 1] * py + F[b, 1, 2] * pz
+    rz = F[b, 2, 0] * px + F[b, 2, 1] * py + F[b, 2, 2] * pz
+    wx = kin[b, w]
+    wy = kin[b, w + 1]
+    wz = kin[b, w + 2]
+    return (kin[b, origin] + rx, kin[b, origin + 1] + ry, kin[b, origin + 2] + rz,
+            vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx)
+
+
+@inline
+def attach_local(it, ft, e, kin, R, TT):
+    """The attachment geometry of element e as 24 values (no scratch): the same quantities as :func:`attach`.
+
+    Returns P_i, v_i, P_j, v_j (global), the reference frame's angular velocity w_E and the element axes
+    E = F A row-major (E[r, c]: component r of axis c), so a loop keeps them in registers (issue 14:
+    half the cost of the scratch-row version for the spring loops, bit-identical).
+    """
+    bi = it[e, BODY_I]
+    bj = it[e, BODY_J]
+    pjx, pjy, pjz, vjx, vjy, vjz = _local_point(R, bj, kin, ft[e, POINT_J], ft[e, POINT_J + 1], ft[e, POINT_J + 2],
+                                                K_POS, K_OMG, kin[bj, K_VEL], kin[bj, K_VEL + 1], kin[bj, K_VEL + 2])
+    if it[e, GROUND] == GROUND_TRACK:
+        sdot = kin[bj, K_TSD]
+        pix, piy, piz, vix, viy, viz = _local_point(TT, bj, kin, ft[e, POINT_I], ft[e, POINT_I + 1],
+                                                    ft[e, POINT_I + 2], K_TC, K_TW, sdot * kin[bj, K_TT],
+                                                    sdot * kin[bj, K_TT + 1], sdot * kin[bj, K_TT + 2])
+    else:
+        pix, piy, piz, vix, viy, viz = _local_point(R, bi, kin, ft[e, POINT_I], ft[e, POINT_I + 1],
+                                                    ft[e, POINT_I + 2], K_POS, K_OMG, kin[bi, K_VEL],
+                                                    kin[bi, K_VEL + 1], kin[bi, K_VEL + 2])
+    frame = it[e, FRAME]
+    a = AXES
+    if frame == FRAME_GLOBAL:
+        # E = A: the same numbers as identity times A (exactly), without the products; the frame is at rest
+        return (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, 0.0, 0.0, 0.0,
+                ft[e, a], ft[e, a + 1], ft[e, a + 2], ft[e, a + 3], ft[e, a + 4], ft[e, a + 5], ft[e, a + 6],
+                ft[e, a + 7], ft[e, a + 8])
+    if frame == FRAME_TRACK:
+        F = TT
+        fb = bj
+        fw = K_TW
+    elif frame == FRAME_J:
+        F = R
+        fb = bj
+        fw = K_OMG
+    else:
+        F = R
+        fb = bi
+        fw = K_OMG
+    e00 = F[fb, 0, 0] * ft[e, a] + F[fb, 0, 1] * ft[e, a + 3] + F[fb, 0, 2] * ft[e, a + 6]
+    e01 = F[fb, 0, 0] * ft[e, a + 1] + F[fb, 0, 1] * ft[e, a + 4] + F[fb, 0, 2] * ft[e, a + 7]
+    e02 = F[fb, 0, 0] * ft[e, a + 2] + F[fb, 0, 1] * ft[e, a + 5] + F[fb, 0, 2] * ft[e, a + 8]
+    e10 = F[fb, 1, 0] * ft[e, a] + F[fb, 1, 1] * ft[e, a + 3] + F[fb, 1, 2] * ft[e, a + 6]
+    e11 = F[fb, 1, 0] * ft[e, a + 1] + F[fb, 1, 1] * ft[e, a + 4] + F[fb, 1, 2] * ft[e, a + 7]
+    e12 = F[fb, 1, 0] * ft[e, a + 2] + F[fb, 1, 1] * ft[e, a + 5] + F[fb, 1, 2] * ft[e, a + 8]
+    e20 = F[fb, 2, 0] * ft[e, a] + F[fb, 2, 1] * ft[e, a + 3] + F[fb, 2, 2] * ft[e, a + 6]
+    e21 = F[fb, 2, 0] * ft[e, a + 1] + F[fb, 2, 1] * ft[e, a + 4] + F[fb, 2, 2] * ft[e, a + 7]
+    e22 = F[fb, 2, 0] * ft[e, a + 2] + F[fb, 2, 1] * ft[e, a + 5] + F[fb, 2, 2] * ft[e, a + 8]
+    return (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, kin[fb, fw], kin[fb, fw + 1],
+            kin[fb, fw + 2], e00, e01, e02, e10, e11, e12, e20, e21, e22)
+
+
+@inline
+def frame_force_points(it, e, pix, piy, piz, pjx, pjy, pjz):
+    """Where :func:`apply_frame_force` applies the force on body i and on body j: (qi, qj) as 6 values."""
+    frame = it[e, FRAME]
+    if frame == FRAME_J:
+        return pix, piy, piz, pix, piy, piz
+    if frame == FRAME_GLOBAL:
+        return pix, piy, piz, pjx, pjy, pjz
+    return pjx, pjy, pjz, pjx, pjy, pjz
+
+
+@inline
+def apply_frame_force_local(it, e, kin, fx, fy, fz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, wx, wy, wz):
+    """:func:`apply_frame_force` with the attachment geometry passed in (from :func:`attach_local`)."""
+    qix, qiy, qiz, qjx, qjy, qjz = frame_force_points(it, e, pix, piy, piz, pjx, pjy, pjz)
+    add_force(kin, it[e, BODY_J], -fx, -fy, -fz, qjx, qjy, qjz)
+    add_force(kin, it[e, BODY_I], fx, fy, fz, qix, qiy, qiz)
+    if it[e, GROUND] != GROUND_TRACK:
+        return 0.0
+    # power of the force on the moving support at qi (support_power with the geometry in registers)
+    rx = qix - pix
+    ry = qiy - piy
+    rz = qiz - piz
+    vx = vix + wy * rz - wz * ry
+    vy = viy + wz * rx - wx * rz
+    vz = viz + wx * ry - wy * rx
+    return -(fx * vx + fy * vy + fz * vz)
+
+
+@inline
+def axis_column(a, e00, e01, e02, e10, e11, e12, e20, e21, e22):
+    """Column ``a`` of the element axes E (the global direction of element axis a)."""
+    if a == 0:
+        return e00, e10, e20
+    if a == 1:
+        return e01, e11, e21
+    return e02, e12, e22
+
+
+@inline
+def axis_deflection(ft, e, a, ex, ey, ez, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, wx, wy, wz):
+    """Deflection d_a = e_a . (P_j - P_i) - L0[a] [m] along the element axis e_a, and its rate [m/s]."""
+    dx = pjx - pix
+    dyy = pjy - piy
+    dz = pjz - piz
+    ux = vjx - vix - (wy * dz - wz * dyy)
+    uy = vjy - viy - (wz * dx - wx * dz)
+    uz = vjz - viz - (wx * dyy - wy * dx)
+    return ex * dx + ey * dyy + ez * dz - ft[e, L0 + a], ex * ux + ey * uy + ez * uz
+
+
+@inline
+def line_local(pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz):
+    """:func:`line_geometry` from the geometry in registers: length [m], its rate [m/s], unit direction i -> j."""
+    dx = pjx - pix
+    dy = pjy - piy
+    dz = pjz - piz
+    length = math.sqrt(dx * dx + dy * dy + dz * dz + EPS_LENGTH * EPS_LENGTH)
+    nx = dx / length
+    ny = dy / length
+    nz = dz / length
+    return length, nx * (vjx - vix) + ny * (vjy - viy) + nz * (vjz - viz), nx, ny, nz
+
+
+@inline
+def apply_line_force_local(it, e, kin, f, nx, ny, nz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz):
+    """:func:`apply_line_force` with the geometry passed in; returns the support power [W]."""
+    fx = f * nx
+    fy = f * ny
+    fz = f * nz
+    add_force(kin, it[e, BODY_J], -fx, -fy, -fz, pjx, pjy, pjz)
+    add_force(kin, it[e, BODY_I], fx, fy, fz, pix, piy, piz)
+    if it[e, GROUND] != GROUND_TRACK:
+        return 0.0
+    return -(fx * vix + fy * viy + fz * viz)
+
+
 @hot
 def deflection(ft, e, geo):
     """d = E^T (P_j - P_i) - L0 and its rate E^T (v_j - v_i - w_E x (P_j - P_i)) into geo rows G_D, G_DD."""
@@ -193,7 +336,7 @@ def deflection(ft, e, geo):
         geo[G_DD, k] = e0 * ux + e1 * uy + e2 * uz
 
 
-@hot
+@inline
 def add_force(kin, b, fx, fy, fz, px, py, pz):
     """Accumulate force f (global) acting at the global point p on body slot b (moment about its CoM)."""
     kin[b, K_F] += fx
@@ -207,7 +350,7 @@ def add_force(kin, b, fx, fy, fz, px, py, pz):
     kin[b, K_M + 2] += rx * fy - ry * fx
 
 
-@hot
+@inline
 def add_moment(kin, b, mx, my, mz):
     """Accumulate a pure couple (global axes) on body slot b."""
     kin[b, K_M] += mx

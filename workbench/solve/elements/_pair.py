@@ -6,7 +6,7 @@ bodies' global angular velocities and their car-end frames (body -> global,
 row-major, x forward along the train, y left, z up) and return the force F1
 on car 1 at its point and the couples M1 (about P1) and M2 (about P2); car 2
 gets -F1 at P2. In the engine car 1 is body i, car 2 body j, and the points
-come from :func:`..kinematics.attach` (reference frame body i, identity
+come from :func:`..kinematics.attach_local` (reference frame body i, identity
 axes: the element axes are unused).
 
 Car-end frame: a vehicle that runs reversed in the train (body x pointing
@@ -34,10 +34,10 @@ from ... import params as _p
 from ...coupling.characteristic import Characteristic, RestraintCurve
 from ...kernels import get as _kernel
 from ...ltd.curves import DraftGearCurve
-from .._jit import hot
+from .._jit import hot, inline
 from ..curves import curve_energy, curve_value
-from ..kinematics import add_force, add_moment
-from ..layout import BODY_I, BODY_J, G_RI, G_RJ, G_VI, G_VJ, K_OMG
+from ..kinematics import add_force, add_moment, attach_local
+from ..layout import BODY_I, BODY_J, K_OMG
 
 #: distance beyond the last table point of the extra curve node that carries the end-stop slope [m]
 #: (any positive value gives the same law: the curve is linear beyond its last node)
@@ -55,7 +55,7 @@ _gap_deflection = _kernel("coupler_gap_deflection").function
 _pair_force = _kernel("coupler_pair_force").function
 
 
-@hot
+@inline
 def car_end_frame(R, b, flip):
     """The 9 entries (row-major) of body b's car-end frame: R, or R diag(-1, -1, 1) when flip != 0."""
     s = -1.0 if flip != 0 else 1.0
@@ -63,36 +63,36 @@ def car_end_frame(R, b, flip):
             R[b, 2, 0] * s, R[b, 2, 1] * s, R[b, 2, 2])
 
 
-@hot
-def pair_kinematics(it, e, kin, R, geo, flip):
-    """The 36 leading inputs of the inter-vehicle kernels for element e (after :func:`..kinematics.attach`).
+@inline
+def pair_kinematics(it, ft, e, kin, R, TT, flip):
+    """The 36 leading inputs of the inter-vehicle kernels for element e (in registers, no scratch).
 
-    P1, P2 and their velocities v1, v2 (global, from ``geo``), the global angular velocities w1, w2 of
-    body i and body j, and their car-end frames (row-major; ``flip`` is the first of the element's two
-    int columns of reversal flags).
+    P1, P2 and their velocities v1, v2 (global, :func:`..kinematics.attach_local`), the global angular
+    velocities w1, w2 of body i and body j, and their car-end frames (row-major; ``flip`` is the first of
+    the element's two int columns of reversal flags).
     """
+    (p1x, p1y, p1z, v1x, v1y, v1z, p2x, p2y, p2z, v2x, v2y, v2z, _wx, _wy, _wz,
+     _e00, _e01, _e02, _e10, _e11, _e12, _e20, _e21, _e22) = attach_local(it, ft, e, kin, R, TT)
     bi = it[e, BODY_I]
     bj = it[e, BODY_J]
     a00, a01, a02, a10, a11, a12, a20, a21, a22 = car_end_frame(R, bi, it[e, flip])
     b00, b01, b02, b10, b11, b12, b20, b21, b22 = car_end_frame(R, bj, it[e, flip + 1])
-    return (geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2], geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2],
-            geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2], geo[G_VJ, 0], geo[G_VJ, 1], geo[G_VJ, 2],
+    return (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z,
             kin[bi, K_OMG], kin[bi, K_OMG + 1], kin[bi, K_OMG + 2], kin[bj, K_OMG], kin[bj, K_OMG + 1],
             kin[bj, K_OMG + 2], a00, a01, a02, a10, a11, a12, a20, a21, a22, b00, b01, b02, b10, b11, b12, b20,
             b21, b22)
 
 
-@hot
-def apply_wrench(kin, bi, bj, geo, f, m1, m2):
-    """F1 = f at P_i and the couple m1 on body i, -f at P_j and m2 on body j; power into the bodies [W]."""
-    add_force(kin, bi, f[0], f[1], f[2], geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2])
+@inline
+def apply_wrench(kin, bi, bj, f, m1, m2, p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z):
+    """F1 = f at P1 and the couple m1 on body i, -f at P2 and m2 on body j; power into the bodies [W]."""
+    add_force(kin, bi, f[0], f[1], f[2], p1x, p1y, p1z)
     add_moment(kin, bi, m1[0], m1[1], m1[2])
-    add_force(kin, bj, -f[0], -f[1], -f[2], geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2])
+    add_force(kin, bj, -f[0], -f[1], -f[2], p2x, p2y, p2z)
     add_moment(kin, bj, m2[0], m2[1], m2[2])
-    p = 0.0
-    for k in range(3):
-        p += (f[k] * (geo[G_VI, k] - geo[G_VJ, k]) + m1[k] * kin[bi, K_OMG + k] + m2[k] * kin[bj, K_OMG + k])
-    return p
+    return (f[0] * (v1x - v2x) + m1[0] * kin[bi, K_OMG] + m2[0] * kin[bj, K_OMG]
+            + (f[1] * (v1y - v2y) + m1[1] * kin[bi, K_OMG + 1] + m2[1] * kin[bj, K_OMG + 1])
+            + (f[2] * (v1z - v2z) + m1[2] * kin[bi, K_OMG + 2] + m2[2] * kin[bj, K_OMG + 2]))
 
 
 def characteristic_curve(builder, characteristic, what: str) -> int:

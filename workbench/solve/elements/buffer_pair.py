@@ -50,7 +50,6 @@ from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import attach
 from ..layout import ACTIVE, BODY_I, BODY_J, OUT, STATE
 from . import _pair
 from ._pair import apply_wrench, pair_kinematics
@@ -105,12 +104,11 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
             eout[o + 4] = x2
             eout[o + 5] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
         (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
          a00, a01, a02, a10, a11, a12, a20, a21, a22,
-         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, BP_FLIP)
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, ft, e, kin, R, TT, BP_FLIP)
         l1 = ft[e, BP_L]
         l2 = ft[e, BP_L + 1]
         rh = ft[e, BP_RH]
@@ -143,7 +141,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
                 x2, f1, f2, c1, c2, l1, l2, rh, ft[e, BP_BH], ft[e, BP_HH], ft[e, BP_MU], ft[e, BP_VEPS],
                 f1v, m1v, m2v, qv)
         dy[js] = x2dot
-        power = apply_wrench(kin, bi, bj, geo, f1v, m1v, m2v)
+        power = apply_wrench(kin, bi, bj, f1v, m1v, m2v, p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x,
+                     v2y, v2z)
         dvdt = f2 * x2dot
         energy += v2
         if x1 > 0.0:

@@ -26,11 +26,11 @@ import numpy as np
 
 from ... import params as _p
 from .. import checks
-from .._jit import hot
+from .._jit import hot, inline
 from ..curves import curve_energy
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import apply_frame_force, attach, deflection
-from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT
+from ..kinematics import apply_frame_force_local, attach_local, axis_column, axis_deflection
+from ..layout import ACTIVE, L0, OUT
 
 INTS = int_columns(axis=1, k_curve=1)          # element axis of the stop; force vs penetration curve, -1 none
 FLOATS = float_columns(gap_neg=1, gap_pos=1, k=1, c=1)   # clearances [m] (inf: none), stiffness [N/m], damping
@@ -41,7 +41,7 @@ TYPE = ElementType("bumpstop", "bs", __name__, INTS, FLOATS, OUTPUTS,
                    parameters={"gap_neg": BS_GAP_NEG, "gap_pos": BS_GAP_POS, "k": BS_K, "c": BS_C})
 
 
-@hot
+@inline
 def stop_force(nodes, index, g0, curve, k, c, gap_neg, gap_pos, u, du):
     """Stop force F [N] (signed along the axis), its elastic energy [J] and dissipated power [W]."""
     if u > gap_pos:
@@ -78,18 +78,21 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             eout[o] = 0.0
             eout[o + 1] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
-        deflection(ft, e, geo)
+        (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, wx, wy, wz,
+         e00, e01, e02, e10, e11, e12, e20, e21, e22) = attach_local(it, ft, e, kin, R, TT)
         a = it[e, BS_AXIS]
-        u = geo[G_D, a]
+        ex, ey, ez = axis_column(a, e00, e01, e02, e10, e11, e12, e20, e21, e22)
+        u, du = axis_deflection(ft, e, a, ex, ey, ez, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz,
+                                wx, wy, wz)
         f, v, p = stop_force(nodes, index, g0, it[e, BS_KCURVE], ft[e, BS_K], ft[e, BS_C], ft[e, BS_GAP_NEG],
-                             ft[e, BS_GAP_POS], u, geo[G_DD, a])
+                             ft[e, BS_GAP_POS], u, du)
         energy += v
         diss += p
         eout[o] = f
         eout[o + 1] = u
         if f != 0.0:
-            work += apply_frame_force(it, e, kin, geo, geo[G_E, a] * f, geo[G_E + 1, a] * f, geo[G_E + 2, a] * f)
+            work += apply_frame_force_local(it, e, kin, ex * f, ey * f, ez * f, pix, piy, piz, vix, viy, viz,
+                                            pjx, pjy, pjz, wx, wy, wz)
     return energy, diss, work
 
 

@@ -34,7 +34,6 @@ from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import attach
 from ..layout import ACTIVE, BODY_I, BODY_J, EPS_LENGTH, L0, OUT
 from . import _pair
 from ._pair import apply_wrench, draft_gear_law, pair_kinematics
@@ -68,12 +67,11 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
             for k in range(8):
                 eout[o + k] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
         (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
          a00, a01, a02, a10, a11, a12, a20, a21, a22,
-         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, CC_FLIP)
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, ft, e, kin, R, TT, CC_FLIP)
         length = ft[e, L0]
         lbb = ft[e, CC_LBB]
         q = sc[0]
@@ -99,7 +97,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         m2v = sc[4]
         _force(p1x, p1y, p1z, p2x, p2y, p2z, a00, a01, a02, a10, a11, a12, a20, a21, a22, b00, b01, b02, b10, b11,
                b12, b20, b21, b22, s_ax, q_y1, r_z1, q_y2, r_z2, length, lbb, EPS_LENGTH, f1v, m1v, m2v)
-        apply_wrench(kin, bi, bj, geo, f1v, m1v, m2v)
+        apply_wrench(kin, bi, bj, f1v, m1v, m2v, p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x,
+                     v2y, v2z)
         eout[o] = s_ax
         for k in range(5):
             eout[o + 1 + k] = q[k]

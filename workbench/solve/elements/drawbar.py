@@ -27,7 +27,6 @@ from ...coupling.records import Drawbar
 from ...kernels import get as _kernel
 from .._jit import hot
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import attach
 from ..layout import ACTIVE, BODY_I, BODY_J, EPS_LENGTH, L0, OUT
 from . import _pair
 from ._pair import apply_wrench, draft_gear_law, pair_kinematics
@@ -72,12 +71,11 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
             for k in range(10):
                 eout[o + k] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
         (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
          a00, a01, a02, a10, a11, a12, a20, a21, a22,
-         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, DB_FLIP)
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, ft, e, kin, R, TT, DB_FLIP)
         length = ft[e, L0]
         lever = ft[e, DB_LBAR]
         q = sc[0]
@@ -102,7 +100,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         t_y1, t_p1, t_y2, t_p2 = _force(p1x, p1y, p1z, p2x, p2y, p2z, a00, a01, a02, a10, a11, a12, a20, a21, a22,
                                         b00, b01, b02, b10, b11, b12, b20, b21, b22, s_ax, length, lever, ktr,
                                         g_yaw, g_pitch, EPS_LENGTH, f1v, m1v, m2v)
-        apply_wrench(kin, bi, bj, geo, f1v, m1v, m2v)
+        apply_wrench(kin, bi, bj, f1v, m1v, m2v, p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x,
+                     v2y, v2z)
         eout[o] = s_ax
         for k in range(5):
             eout[o + 1 + k] = q[k]

@@ -39,8 +39,8 @@ import math
 from ... import params as _p
 from .._jit import hot
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import add_force, attach
-from ..layout import ACTIVE, BODY_I, BODY_J, G_E, G_RJ, G_VJ, K_OMG, K_POS, K_VEL, OUT
+from ..kinematics import add_force, attach_local
+from ..layout import ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_VEL, OUT
 
 INTS = int_columns(source=1)   # flat eout index of the normal-force source, -1 none (the builder resolves it)
 # friction coefficient [-], regularization velocity v_f [m/s], constant normal force [N], N = max(0, N0 + gain src)
@@ -62,12 +62,10 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             for k in range(4):
                 eout[o + k] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
+        (_pix, _piy, _piz, _vix, _viy, _viz, px, py, pz, vjx, vjy, vjz, _wx, _wy, _wz,
+         e00, e01, e02, e10, e11, e12, e20, e21, e22) = attach_local(it, ft, e, kin, R, TT)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
-        px = geo[G_RJ, 0]
-        py = geo[G_RJ, 1]
-        pz = geo[G_RJ, 2]
         # velocity of the material point of body i under P_j
         rx = px - kin[bi, K_POS]
         ry = py - kin[bi, K_POS + 1]
@@ -75,12 +73,12 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         wx = kin[bi, K_OMG]
         wy = kin[bi, K_OMG + 1]
         wz = kin[bi, K_OMG + 2]
-        vx = geo[G_VJ, 0] - (kin[bi, K_VEL] + wy * rz - wz * ry)
-        vy = geo[G_VJ, 1] - (kin[bi, K_VEL + 1] + wz * rx - wx * rz)
-        vz = geo[G_VJ, 2] - (kin[bi, K_VEL + 2] + wx * ry - wy * rx)
-        nx = geo[G_E, 2]
-        ny = geo[G_E + 1, 2]
-        nz = geo[G_E + 2, 2]
+        vx = vjx - (kin[bi, K_VEL] + wy * rz - wz * ry)
+        vy = vjy - (kin[bi, K_VEL + 1] + wz * rx - wx * rz)
+        vz = vjz - (kin[bi, K_VEL + 2] + wx * ry - wy * rx)
+        nx = e02
+        ny = e12
+        nz = e22
         vn = vx * nx + vy * ny + vz * nz
         vx -= vn * nx
         vy -= vn * ny
@@ -99,8 +97,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         diss -= scale * speed * speed
         add_force(kin, bj, fx, fy, fz, px, py, pz)
         add_force(kin, bi, -fx, -fy, -fz, px, py, pz)
-        eout[o] = geo[G_E, 0] * fx + geo[G_E + 1, 0] * fy + geo[G_E + 2, 0] * fz
-        eout[o + 1] = geo[G_E, 1] * fx + geo[G_E + 1, 1] * fy + geo[G_E + 2, 1] * fz
+        eout[o] = e00 * fx + e10 * fy + e20 * fz
+        eout[o + 1] = e01 * fx + e11 * fy + e21 * fz
         eout[o + 2] = normal
         eout[o + 3] = speed
     return 0.0, diss, 0.0

@@ -28,7 +28,6 @@ from ...coupling.records import OverturningCoupler
 from ...kernels import get as _kernel
 from .._jit import hot
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import attach
 from ..layout import ACTIVE, BODY_I, BODY_J, OUT
 from . import _pair
 from ._pair import apply_wrench, pair_kinematics
@@ -60,12 +59,11 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
             for k in range(7):
                 eout[o + k] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
         bi = it[e, BODY_I]
         bj = it[e, BODY_J]
         (p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, w1x, w1y, w1z, w2x, w2y, w2z,
          a00, a01, a02, a10, a11, a12, a20, a21, a22,
-         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, e, kin, R, geo, OC_FLIP)
+         b00, b01, b02, b10, b11, b12, b20, b21, b22) = pair_kinematics(it, ft, e, kin, R, TT, OC_FLIP)
         f1v = sc[0]
         m1v = sc[1]
         m2v = sc[2]
@@ -84,7 +82,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         ddy = a01 * ux + a11 * uy + a21 * uz
         ddz = a02 * ux + a12 * uy + a22 * uz
         diss += ft[e, OC_C] * ddx * ddx + ft[e, OC_C + 1] * ddy * ddy + ft[e, OC_C + 2] * ddz * ddz
-        apply_wrench(kin, bi, bj, geo, f1v, m1v, m2v)
+        apply_wrench(kin, bi, bj, f1v, m1v, m2v, p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x,
+                     v2y, v2z)
         eout[o] = -(a00 * f1v[0] + a10 * f1v[1] + a20 * f1v[2])
         for k in range(6):
             eout[o + 1 + k] = d[k]

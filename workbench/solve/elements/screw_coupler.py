@@ -36,8 +36,8 @@ from ...kernels import get as _kernel
 from .._jit import hot
 from ..curves import curve_energy
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import apply_line_force, attach
-from ..layout import ACTIVE, EPS_LENGTH, G_RI, G_RJ, G_VI, G_VJ, L0, OUT
+from ..kinematics import apply_line_force_local, attach_local
+from ..layout import ACTIVE, EPS_LENGTH, L0, OUT
 from . import _pair
 
 _elongation = _kernel("screw_coupler_elongation").function
@@ -69,11 +69,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
             eout[o + 2] = 0.0
             eout[o + 3] = ft[e, SC_LIMIT]
             continue
-        attach(it, ft, e, kin, R, TT, geo)
-        p1x, p1y, p1z = geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2]
-        p2x, p2y, p2z = geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2]
-        v1x, v1y, v1z = geo[G_VI, 0], geo[G_VI, 1], geo[G_VI, 2]
-        v2x, v2y, v2z = geo[G_VJ, 0], geo[G_VJ, 1], geo[G_VJ, 2]
+        (p1x, p1y, p1z, v1x, v1y, v1z, p2x, p2y, p2z, v2x, v2y, v2z, _wx, _wy, _wz,
+         _e00, _e01, _e02, _e10, _e11, _e12, _e20, _e21, _e22) = attach_local(it, ft, e, kin, R, TT)
         screw = ft[e, L0]
         el, _rate = _elongation(p1x, p1y, p1z, p2x, p2y, p2z, v1x, v1y, v1z, v2x, v2y, v2z, screw, EPS_LENGTH)
         f_h = 0.0
@@ -91,7 +88,8 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, sc):
         eout[o + 3] = margin
         if force != 0.0:
             # F1 = F n on car 1 at P1 (towards car 2): the line-force helper's tension f along n = (P2 - P1) / L
-            work += apply_line_force(it, e, kin, geo, force, f1[0] / force, f1[1] / force, f1[2] / force)
+            work += apply_line_force_local(it, e, kin, force, f1[0] / force, f1[1] / force, f1[2] / force, p1x, p1y,
+                                           p1z, v1x, v1y, v1z, p2x, p2y, p2z)
     return energy, diss, work
 
 

@@ -42,8 +42,9 @@ from .. import curves as _curves
 from .._jit import hot
 from ..curves import curve_energy, curve_value
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import apply_frame_force, apply_line_force, attach, deflection, line_geometry
-from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT, STATE
+from ..kinematics import (apply_frame_force_local, apply_line_force_local, attach_local, axis_column,
+                          axis_deflection, line_local)
+from ..layout import ACTIVE, L0, OUT, STATE
 from .bumpstop import stop_force
 
 # line: 1 along the line between the points, 0 along element axis `axis`; curve ids, -1 none: series spring
@@ -79,19 +80,17 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             eout[o + 3] = xd
             dy[js] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
+        (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, wx, wy, wz,
+         e00, e01, e02, e10, e11, e12, e20, e21, e22) = attach_local(it, ft, e, kin, R, TT)
         line = it[e, SS_LINE] != 0
         a = it[e, SS_AXIS]
-        nx = 0.0
-        ny = 0.0
-        nz = 0.0
         if line:
-            length, du, nx, ny, nz = line_geometry(geo)
+            length, du, nx, ny, nz = line_local(pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz)
             u = length - ft[e, L0]
         else:
-            deflection(ft, e, geo)
-            u = geo[G_D, a]
-            du = geo[G_DD, a]
+            nx, ny, nz = axis_column(a, e00, e01, e02, e10, e11, e12, e20, e21, e22)
+            u, du = axis_deflection(ft, e, a, nx, ny, nz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy,
+                                    vjz, wx, wy, wz)
         es = u - xd
         kk = ft[e, SS_K]
         fs = kk * es
@@ -118,9 +117,10 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         eout[o + 2] = u
         eout[o + 3] = xd
         if line:
-            work += apply_line_force(it, e, kin, geo, f, nx, ny, nz)
+            work += apply_line_force_local(it, e, kin, f, nx, ny, nz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz)
         else:
-            work += apply_frame_force(it, e, kin, geo, geo[G_E, a] * f, geo[G_E + 1, a] * f, geo[G_E + 2, a] * f)
+            work += apply_frame_force_local(it, e, kin, nx * f, ny * f, nz * f, pix, piy, piz, vix, viy, viz, pjx,
+                                            pjy, pjz, wx, wy, wz)
     return energy, diss, work
 
 

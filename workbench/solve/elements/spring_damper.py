@@ -21,11 +21,11 @@ from __future__ import annotations
 from ... import params as _p
 from .. import checks
 from .. import curves as _curves
-from .._jit import hot
+from .._jit import hot, inline
 from ..curves import curve_energy, curve_value
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import apply_frame_force, attach, deflection
-from ..layout import ACTIVE, G_D, G_DD, G_E, L0, OUT
+from ..kinematics import apply_frame_force_local, attach_local
+from ..layout import ACTIVE, L0, OUT
 
 INTS = int_columns(k_curve=3, c_curve=3)     # curve ids (force vs deflection, force vs rate) per axis, -1 none
 FLOATS = float_columns(k=3, c=3)             # linear stiffness [N/m] and damping [N s/m] per axis
@@ -35,6 +35,22 @@ OUTPUTS = ("force_x_N", "force_y_N", "force_z_N", "deflection_x_m", "deflection_
 TYPE = ElementType(
     "spring_damper", "sd", __name__, INTS, FLOATS, OUTPUTS,
     parameters={"k_x": SD_K, "k_y": SD_K + 1, "k_z": SD_K + 2, "c_x": SD_C, "c_y": SD_C + 1, "c_z": SD_C + 2})
+
+
+@inline
+def _axis(nodes, index, g0, k, c, k_curve, c_curve, u, du):
+    """Force [N], elastic energy [J] and damper power [W] along one axis: k u + K(u) + c du + C(du)."""
+    fel = k * u
+    energy = 0.5 * k * u * u
+    if k_curve >= 0:
+        yc, vc = curve_energy(nodes, index, g0, k_curve, u)
+        fel += yc
+        energy += vc
+    fd = c * du
+    if c_curve >= 0:
+        yd, _seg = curve_value(nodes, index, c_curve, du)
+        fd += yd
+    return fel + fd, energy, fd * du
 
 
 @hot
@@ -50,36 +66,44 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             for k in range(6):
                 eout[o + k] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
-        deflection(ft, e, geo)
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        for k in range(3):
-            u = geo[G_D, k]
-            du = geo[G_DD, k]
-            kk = ft[e, SD_K + k]
-            fel = kk * u
-            energy += 0.5 * kk * u * u
-            c = it[e, SD_KCURVE + k]
-            if c >= 0:
-                yc, vc = curve_energy(nodes, index, g0, c, u)
-                fel += yc
-                energy += vc
-            fd = ft[e, SD_C + k] * du
-            cd = it[e, SD_CCURVE + k]
-            if cd >= 0:
-                yd, _seg = curve_value(nodes, index, cd, du)
-                fd += yd
-            diss += fd * du
-            f = fel + fd
-            eout[o + k] = f
-            eout[o + 3 + k] = u
-            # global force: column k of E times f
-            fx += geo[G_E, k] * f
-            fy += geo[G_E + 1, k] * f
-            fz += geo[G_E + 2, k] * f
-        work += apply_frame_force(it, e, kin, geo, fx, fy, fz)
+        (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, wx, wy, wz,
+         e00, e01, e02, e10, e11, e12, e20, e21, e22) = attach_local(it, ft, e, kin, R, TT)
+        # d = E^T (P_j - P_i) - L0 and its rate E^T (v_j - v_i - w_E x (P_j - P_i))
+        dx = pjx - pix
+        dyy = pjy - piy
+        dz = pjz - piz
+        ux = vjx - vix - (wy * dz - wz * dyy)
+        uy = vjy - viy - (wz * dx - wx * dz)
+        uz = vjz - viz - (wx * dyy - wy * dx)
+        u0 = e00 * dx + e10 * dyy + e20 * dz - ft[e, L0]
+        u1 = e01 * dx + e11 * dyy + e21 * dz - ft[e, L0 + 1]
+        u2 = e02 * dx + e12 * dyy + e22 * dz - ft[e, L0 + 2]
+        du0 = e00 * ux + e10 * uy + e20 * uz
+        du1 = e01 * ux + e11 * uy + e21 * uz
+        du2 = e02 * ux + e12 * uy + e22 * uz
+        f0, v0, p0 = _axis(nodes, index, g0, ft[e, SD_K], ft[e, SD_C], it[e, SD_KCURVE], it[e, SD_CCURVE], u0, du0)
+        f1, v1, p1 = _axis(nodes, index, g0, ft[e, SD_K + 1], ft[e, SD_C + 1], it[e, SD_KCURVE + 1],
+                           it[e, SD_CCURVE + 1], u1, du1)
+        f2, v2, p2 = _axis(nodes, index, g0, ft[e, SD_K + 2], ft[e, SD_C + 2], it[e, SD_KCURVE + 2],
+                           it[e, SD_CCURVE + 2], u2, du2)
+        energy += v0
+        energy += v1
+        energy += v2
+        diss += p0
+        diss += p1
+        diss += p2
+        eout[o] = f0
+        eout[o + 1] = f1
+        eout[o + 2] = f2
+        eout[o + 3] = u0
+        eout[o + 4] = u1
+        eout[o + 5] = u2
+        # global force: the element axes (columns of E) times f
+        fx = e00 * f0 + e01 * f1 + e02 * f2
+        fy = e10 * f0 + e11 * f1 + e12 * f2
+        fz = e20 * f0 + e21 * f1 + e22 * f2
+        work += apply_frame_force_local(it, e, kin, fx, fy, fz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz,
+                                        wx, wy, wz)
     return energy, diss, work
 
 

@@ -25,7 +25,7 @@ from ... import params as _p
 from .._jit import hot
 from ..curves import curve_energy, curve_value
 from ..element_type import ElementType, float_columns, int_columns
-from ..kinematics import apply_line_force, attach, line_geometry
+from ..kinematics import apply_line_force_local, attach_local, line_local
 from ..layout import ACTIVE, L0, OUT
 
 INTS = int_columns(k_curve=1, c_curve=1)    # force vs extension, force vs extension rate; -1 none
@@ -49,8 +49,9 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
             eout[o] = 0.0
             eout[o + 1] = 0.0
             continue
-        attach(it, ft, e, kin, R, TT, geo)
-        length, du, nx, ny, nz = line_geometry(geo)
+        (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, _wx, _wy, _wz,
+         _e00, _e01, _e02, _e10, _e11, _e12, _e20, _e21, _e22) = attach_local(it, ft, e, kin, R, TT)
+        length, du, nx, ny, nz = line_local(pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz)
         u = length - ft[e, L0]
         kk = ft[e, TR_K]
         fel = kk * u
@@ -69,7 +70,7 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout):
         f = fel + fd
         eout[o] = f
         eout[o + 1] = u
-        work += apply_line_force(it, e, kin, geo, f, nx, ny, nz)
+        work += apply_line_force_local(it, e, kin, f, nx, ny, nz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz)
     return energy, diss, work
 
 
