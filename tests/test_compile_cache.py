@@ -143,8 +143,8 @@ def test_engine_result_follows_an_edit_of_an_inlined_module_without_cleaning_the
     assert result() == first  # the warm cache gives the same number
     element = tree / "workbench" / "solve" / "elements" / "spring_damper.py"
     src = element.read_text()
-    assert src.count("fel = kk * u") == 1
-    element.write_text(src.replace("fel = kk * u", "fel = 2.0 * kk * u"))
+    assert src.count("fel = k * u") == 1
+    element.write_text(src.replace("fel = k * u", "fel = 2.0 * k * u"))
     edited = result()
     # the mass starts at the spring's free length and sinks under gravity: a doubled spring stops it higher
     assert edited > first + 1e-6

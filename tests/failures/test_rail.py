@@ -60,6 +60,8 @@ def test_each_wheelset_loses_the_rail_when_it_passes_the_failure(tangent):
     assert fired[info["events"][0]] == pytest.approx(0.5 / SPEED, rel=1e-3)   # coasting: speed ~ constant
     assert all(fired[e] is None for e in info["events"][1:])                 # not reached yet
     t = ch["time_s"].to_numpy()
-    after = t > fired[info["events"][0]] + 1e-9
+    # samples after the firing time show the rail gone, those at or before it the rail (a sample at an event
+    # time shows the state just before the event)
+    after = t > fired[info["events"][0]]
     assert np.all(ch["wheel_11_Q_N"][after] == 0.0) and np.all(ch["wheel_11_Q_N"][~after] > 0.0)
     assert np.all(ch["wheel_12_Q_N"] > 0.0) and np.all(ch["wheel_21_Q_N"] > 0.0)

@@ -370,7 +370,9 @@ def test_draft_gear_cycle_dissipates_the_area_of_its_hysteresis_loop():
     b.add_spring_damper("spring", "ground", (0.0, 0.0, 0.0), "ram", (0.0, 0.0, 0.0),
                         stiffness=(HEAVY * omega ** 2, 0.0, 0.0), free_offset=(-DB.length, 0.0, 0.0))
     b.add_drawbar("db", "ground", (0.0, 0.0, 0.0), "ram", (0.0, 0.0, 0.0), drawbar=DB)
-    res = run(b.build(), 0.5 * period, rtol=1e-10, atol=1e-12, output_rate_hz=2000.0)
+    # steps landing on the 2 kHz samples (0.5 ms) as this check was set: the 1e12 kg ram carries 3e10 J, and a
+    # balance within 1e-6 of the loop asks 3e-12 of it, more than rtol 1e-10 gives with accuracy-set steps
+    res = run(b.build(), 0.5 * period, rtol=1e-10, atol=1e-12, output_rate_hz=2000.0, sampling="landing")
     ch = res.channels
     # draft half cycle: out from 0 to A and back to 0; the dissipated energy is the gear's loop area up to A
     d = ch["db_d_ax_m"].to_numpy()

@@ -149,7 +149,11 @@ def test_energy_balance_and_monotone_dissipation_on_sleepers(track):
     no_ballast = ob.ObstacleSet(obs.features, None, obs.sleeper_positions, obs.sleeper_length, obs.sleeper_width,
                                 obs.sleeper_top_z)
     system, _names = _wheelset_system(track, x0=1.0, y0=0.25, dz=0.01, v0=(8.0, 0.2, 0.0), obstacles=no_ballast)
-    res = run(system, 0.06 if quick_mode() else 0.2, rtol=1e-9, atol=1e-11, output_rate_hz=5000.0)
+    # steps landing on the 5 kHz samples (0.2 ms), as this check was set: the impact laws take v0 from the
+    # accepted steps, so the balance of the hysteresis closes to the step length (accuracy-set steps at this
+    # rtol leave 7.5e-3 of the dissipated energy, benchmarks/bench_integrator_settings.py)
+    res = run(system, 0.06 if quick_mode() else 0.2, rtol=1e-9, atol=1e-11, output_rate_hz=5000.0,
+              sampling="landing")
     ch = res.channels
     diss = ch["dissipated_energy_J"].to_numpy()
     drop = WS_MASS * 9.80665 * 0.01

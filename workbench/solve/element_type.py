@@ -124,6 +124,10 @@ class ElementType:
         table order, ``slot`` the body slots by name.
     make_work_arrays : callable
         ``(S) -> dict`` of its scratch for one run, from the System arrays.
+    shared_work : tuple of str
+        Work arrays that carry state from one evaluation to the next (the obstacle contact's impact memory,
+        written at accepted steps): an evaluation with a second scratch (the dense-output samples) shares
+        them instead of a copy.
     accepted_step : str
         Name of a compiled ``(S, W)`` function of the module, called once per accepted step at the
         accepted state (and at t = 0), before sampling; None: no hook.
@@ -145,6 +149,7 @@ class ElementType:
     work_arrays: tuple = ()
     make_system_arrays: Callable | None = None
     make_work_arrays: Callable | None = None
+    shared_work: tuple = ()
     accepted_step: str | None = None
     projects_body_j: bool = False
 

@@ -8,6 +8,7 @@ lengths through :func:`evaluate`, :mod:`.run` integrates from :func:`prepare`).
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ from .elements import ELEMENT_TYPES
 from .generated.dispatch import Work
 from .integrate import gravity_energy, kinetic_energy
 from .layout import A_ELASTIC, B_TRACK, BODY_STATES, K_F, K_M, K_TS, common_work
+from .notice import compiling, first_call
 from .rhs import rhs
 
 
@@ -44,6 +46,16 @@ def make_work(S, n_eout: int) -> Work:
     return Work(**fields)
 
 
+def sampling_work(S, W: Work, n_eout: int) -> Work:
+    """A second scratch for evaluations beside the integration (output samples): its own arrays, except the
+    element types' ``shared_work`` (state carried between evaluations), which are W's; projections warm-started
+    from W's."""
+    shared = {name: getattr(W, name) for t in ELEMENT_TYPES for name in t.shared_work}
+    Ws = make_work(S, n_eout)._replace(**shared)
+    Ws.kin[:, K_TS] = W.kin[:, K_TS]
+    return Ws
+
+
 def prepare(system, state=None):
     """(mutable System arrays, run scratch, state vector) for one run or evaluation of a built System.
 
@@ -67,7 +79,8 @@ def evaluate(system, state=None, t: float = 0.0) -> Evaluation:
     """Evaluate the right-hand side once at (t [s], state); the state defaults to the initial state."""
     arrays, W, y = prepare(system, state)
     dy = np.zeros_like(y)
-    rhs(float(t), y, dy, arrays, W)
+    with compiling("the engine's right-hand side") if first_call(rhs) else nullcontext():
+        rhs(float(t), y, dy, arrays, W)
     out = W.eout[:len(system.output_names)].copy()
     return Evaluation(derivative=dy, body_forces_N=W.kin[:, K_F:K_F + 3].copy(),
                       body_moments_N_m=W.kin[:, K_M:K_M + 3].copy(), element_outputs=out,

@@ -4,14 +4,21 @@ Both drivers run the whole simulation inside one compiled function: no
 Python per step; the scratch is allocated once per run by the caller (the
 hot path is compiled without Numba's runtime, see :mod:`._jit`).
 
-Step landing
-------------
-A step is shortened to end exactly on the next output time, time event or
-``t_end``, so every output sample is a computed state (no interpolant) and
-its element forces come from the right-hand-side evaluation at that very
-state: the first-same-as-last stage of DOPRI5, and for RK4 the evaluation
-at the step end, which is reused as the next step's first stage (4
-evaluations per step either way). After a shortened step the step-size
+Output sampling
+---------------
+DOPRI5 (``dense``, the default): the steps are set by accuracy alone and
+land only on time events and ``t_end``; the channels at the output times
+inside an accepted step come from its continuous extension of order 4
+(Hairer's ``contd5``, from the step's own stages), each sample state
+evaluated once with a second scratch for its element outputs and energies
+(:func:`_dense_samples`). Landing on every 1 kHz sample instead added 26-64 %
+steps, and each landing cut the step the controller had proposed.
+``landing`` (and RK4 always): a step is shortened to end exactly on the next
+output time, time event or ``t_end``, so every output sample is a computed
+state and its element forces come from the right-hand-side evaluation at
+that very state: the first-same-as-last stage of DOPRI5, and for RK4 the
+evaluation at the step end, which is reused as the next step's first stage
+(4 evaluations per step either way). After a shortened step the step-size
 controller continues from the un-shortened proposal.
 
 Dormand-Prince 5(4)
@@ -19,9 +26,9 @@ Dormand-Prince 5(4)
 Coefficients of Dormand & Prince (1980), J. Comput. Appl. Math. 6:19-26
 (Hairer, Norsett & Wanner, Solving ODEs I, 2nd ed. 1993, table II.5.2),
 local extrapolation (the 5th-order solution is kept). Error norm
-``sqrt(mean((err_i / (atol + rtol max(|y_i|, |y_new_i|)))^2))`` over the body
-and internal states (not the energy accumulators); the step is accepted for
-norm <= 1. PI step control as in Hairer's DOPRI5 (beta = 0.04, safety 0.9,
+``sqrt(mean((err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|)))^2))`` over the body
+and internal states (not the energy accumulators), with a tolerance pair per
+state kind (``run``'s ``rtol`` and ``atol``); the step is accepted for norm <= 1. PI step control as in Hairer's DOPRI5 (beta = 0.04, safety 0.9,
 step ratio in [0.2, 10]); no increase right after a rejection. A step that
 would fall below ``h_min`` stops the run (step-size collapse).
 
@@ -98,11 +105,13 @@ STATUS_TEXT = {STATUS_NAN: "non-finite state (NaN or inf)",
                STATUS_STEP: "step-size collapse below h_min"}
 # stats array: status, accepted steps, rejected steps, rhs evaluations, rows written
 ST_STATUS, ST_STEPS, ST_REJECTED, ST_RHS, ST_ROWS = range(5)
-# info array: time of stop [s], last step [s], event energy [J], reference energy [J]
-IN_TIME, IN_H, IN_EVENT_ENERGY, IN_E_REF = range(4)
+# info array: time of stop [s], last step [s], event energy [J], reference energy [J], energy balance at t = 0
+# [J], largest drift of the balance at the accepted step ends [J]
+IN_TIME, IN_H, IN_EVENT_ENERGY, IN_E_REF, IN_BALANCE0, IN_BALANCE_ERR = range(6)
+N_INFO = 6
 N_ENERGY_CHANNELS = 7
 BODY_CHANNELS = 12
-N_SCRATCH = 9   # rows of the integrators' scratch: 7 stages, the stage state, the new state
+N_SCRATCH = 11  # integrator scratch rows: 7 stages, the stage state, the new state, a sample and its rate
 
 # Dormand-Prince 5(4) tableau
 C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -114,6 +123,10 @@ A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0
 A71, A73, A74, A75, A76 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
 E1, E3, E4, E5, E6, E7 = (71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0,
                           -1.0 / 40.0)
+# continuous extension of order 4 (Hairer, Norsett & Wanner, Solving ODEs I, sec. II.6; Hairer's dopri5.f)
+D1, D3, D4, D5, D6, D7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 32700410799.0,
+                          -10690763975.0 / 1880347072.0, 701980252875.0 / 199316789632.0,
+                          -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0)
 BETA = 0.04
 EXPO1 = 0.2 - 0.75 * BETA
 SAFE = 0.9
@@ -155,6 +168,21 @@ def gravity_energy(S, y):
         o = BODY_STATES * b
         pe -= S.body[b, B_MASS] * (S.gravity[0] * y[o] + S.gravity[1] * y[o + 1] + S.gravity[2] * y[o + 2])
     return pe
+
+
+@hot
+def energy_balance(S, W, y, event_energy):
+    """kinetic + gravity + elastic + dissipated - support work + event energy [J] (the last evaluation at y)."""
+    return (kinetic_energy(S, y) + gravity_energy(S, y) + W.acc[A_ELASTIC] + y[S.i_diss] - y[S.i_work]
+            + event_energy)
+
+
+@hot
+def _track_balance(S, W, y, info):
+    """Largest drift of the energy balance at computed (accepted) states, independent of output sampling."""
+    err = abs(energy_balance(S, W, y, info[IN_EVENT_ENERGY]) - info[IN_BALANCE0])
+    if err > info[IN_BALANCE_ERR] or not math.isfinite(err):
+        info[IN_BALANCE_ERR] = err
 
 
 @hot
@@ -393,6 +421,7 @@ def _start(S, W, y, f, out_t, chan, stats, info):
         _after_events(S, W, 0.0, y, f, info)
         stats[ST_RHS] += 1
     remember_trigger_quantities(S, W, y)
+    info[IN_BALANCE0] = energy_balance(S, W, y, info[IN_EVENT_ENERGY])
     row = 0
     if out_t.size > 0 and out_t[0] <= 0.0:
         sample(S, W, y, 0.0, info[IN_EVENT_ENERGY], 0, chan)
@@ -402,9 +431,9 @@ def _start(S, W, y, f, out_t, chan, stats, info):
 
 
 @hot
-def _stop_time(S, t, t_end, out_t, row):
+def _stop_time(S, t, t_end, out_t, row, land):
     t_stop = t_end
-    if row < out_t.size and out_t[row] < t_stop:
+    if land and row < out_t.size and out_t[row] < t_stop:
         t_stop = out_t[row]
     te = next_time_event(S, t)
     if te < t_stop:
@@ -422,10 +451,11 @@ def _diverged(S, y, energy_factor, info):
 
 
 @hot
-def _finish_step(S, W, t, y, f, out_t, chan, row, pending, stats, info):
-    """Sample (before events), fire events, re-evaluate; returns the next output row."""
+def _finish_step(S, W, t, y, f, out_t, chan, row, pending, stats, info, land):
+    """Sample (before events; when steps land on the outputs), fire events, re-evaluate; the next output row."""
     accepted_step(S, W)  # element hooks; the last evaluation was at the accepted state y (kin holds it)
-    if row < out_t.size and t == out_t[row]:
+    _track_balance(S, W, y, info)
+    if land and row < out_t.size and t == out_t[row]:
         sample(S, W, y, t, info[IN_EVENT_ENERGY], row, chan)
         row += 1
         stats[ST_ROWS] = row
@@ -453,7 +483,7 @@ def integrate_rk4(S, W, y, t_end, dt, out_t, chan, energy_factor, stats, info, y
     forced_h = 0.0
     pending = -1
     while t < t_end:
-        t_stop = _stop_time(S, t, t_end, out_t, row)
+        t_stop = _stop_time(S, t, t_end, out_t, row, True)
         h = dt
         if forced_h > 0.0:
             h = forced_h
@@ -498,9 +528,46 @@ def integrate_rk4(S, W, y, t_end, dt, out_t, chan, energy_factor, stats, info, y
         _copy(K[0], K[4])
         stats[ST_STEPS] += 1
         info[IN_H] = h
-        row = _finish_step(S, W, t, y, K[0], out_t, chan, row, pending, stats, info)
+        row = _finish_step(S, W, t, y, K[0], out_t, chan, row, pending, stats, info, True)
         pending = -1
     info[IN_TIME] = t
+
+
+@hot
+def _dense_samples(S, Ws, y, ynew, K, h, t, t_new, out_t, chan, row, stats, info, ys, fs):
+    """Channel rows at the output times in (t, t_new] of an accepted DOPRI5 step; returns the next row.
+
+    Each sample state comes from the continuous extension of order 4 (the step's stages, no extra step)
+    with its quaternions normalised, and is evaluated once with the scratch ``Ws`` so that its element
+    outputs and energies are those of that very state (``Ws`` shares the element types' persistent scratch
+    with the run's, so the evaluation sees the same impact memory; the run's scratch is not touched).
+    """
+    lo = y[S.i_diss]
+    while row < out_t.size and out_t[row] <= t_new:
+        ts = out_t[row]
+        if ts >= t_new:
+            _copy(ys, ynew)
+        else:
+            th = (ts - t) / h
+            th1 = 1.0 - th
+            for k in range(y.size):
+                r2 = ynew[k] - y[k]
+                r3 = h * K[0, k] - r2
+                r4 = r2 - h * K[6, k] - r3
+                r5 = h * (D1 * K[0, k] + D3 * K[2, k] + D4 * K[3, k] + D5 * K[4, k] + D6 * K[5, k] + D7 * K[6, k])
+                ys[k] = y[k] + th * (r2 + th1 * (r3 + th * (r4 + th1 * r5)))
+            normalise_quaternions(S, ys)
+            # the dissipated energy never decreases: its interpolant is kept between the previous sample
+            # and the step end (it may overshoot where the dissipation is a short pulse, an impact)
+            d = ys[S.i_diss]
+            ys[S.i_diss] = min(max(d, lo), ynew[S.i_diss])
+        lo = ys[S.i_diss]
+        rhs(ts, ys, fs, S, Ws)
+        stats[ST_RHS] += 1
+        sample(S, Ws, ys, ts, info[IN_EVENT_ENERGY], row, chan)
+        row += 1
+        stats[ST_ROWS] = row
+    return row
 
 
 @hot
@@ -509,7 +576,7 @@ def _error_norm(S, y, ynew, K, h, rtol, atol):
     m = S.n_err
     for k in range(m):
         err = h * (E1 * K[0, k] + E3 * K[2, k] + E4 * K[3, k] + E5 * K[4, k] + E6 * K[5, k] + E7 * K[6, k])
-        sc = atol + rtol * max(abs(y[k]), abs(ynew[k]))
+        sc = atol[k] + rtol[k] * max(abs(y[k]), abs(ynew[k]))
         acc += (err / sc) * (err / sc)
     return math.sqrt(acc / max(m, 1))
 
@@ -521,7 +588,7 @@ def _initial_step(S, W, y, f0, yt, f1, rtol, atol, h_max):
     d0 = 0.0
     d1 = 0.0
     for k in range(m):
-        sc = atol + rtol * abs(y[k])
+        sc = atol[k] + rtol[k] * abs(y[k])
         d0 += (y[k] / sc) ** 2
         d1 += (f0[k] / sc) ** 2
     d0 = math.sqrt(d0 / m)
@@ -533,7 +600,7 @@ def _initial_step(S, W, y, f0, yt, f1, rtol, atol, h_max):
     rhs(h0, yt, f1, S, W)
     d2 = 0.0
     for k in range(m):
-        sc = atol + rtol * abs(y[k])
+        sc = atol[k] + rtol[k] * abs(y[k])
         d2 += ((f1[k] - f0[k]) / sc) ** 2
     d2 = math.sqrt(d2 / m) / h0
     dm = max(d1, d2)
@@ -543,12 +610,21 @@ def _initial_step(S, W, y, f0, yt, f1, rtol, atol, h_max):
 
 @hot
 def integrate_dopri5(S, W, y, t_end, h0, rtol, atol, h_min, h_max, out_t, chan, energy_factor, stats, info,
-                     y_fail, scratch):
-    """Adaptive Dormand-Prince 5(4); h0 <= 0 picks the starting step automatically. Outputs as integrate_rk4."""
+                     y_fail, scratch, Ws, dense):
+    """Adaptive Dormand-Prince 5(4); h0 <= 0 picks the starting step automatically. Outputs as integrate_rk4.
+
+    ``rtol``, ``atol`` hold one relative and one absolute tolerance per error-controlled state. ``dense``:
+    channels from the continuous extension at the output times, each sample evaluated with the scratch
+    ``Ws`` (:func:`_dense_samples`), so the steps are set by accuracy alone; otherwise every step lands on
+    the next output time.
+    """
     n = y.size
     K = scratch
     yt = scratch[7]
     ynew = scratch[8]
+    ys = scratch[9]
+    fs = scratch[10]
+    land = not dense
     t = 0.0
     row = _start(S, W, y, K[0], out_t, chan, stats, info)
     if h0 > 0.0:
@@ -561,7 +637,7 @@ def integrate_dopri5(S, W, y, t_end, h0, rtol, atol, h_min, h_max, out_t, chan, 
     forced_h = 0.0
     pending = -1
     while t < t_end:
-        t_stop = _stop_time(S, t, t_end, out_t, row)
+        t_stop = _stop_time(S, t, t_end, out_t, row, land)
         h_use = min(h, h_max)
         if forced_h > 0.0:
             h_use = min(h_use, forced_h)
@@ -641,11 +717,13 @@ def integrate_dopri5(S, W, y, t_end, h0, rtol, atol, h_min, h_max, out_t, chan, 
         facold = max(err, 1e-4)
         last_rejected = False
         h = h_next
+        if dense:
+            row = _dense_samples(S, Ws, y, ynew, K, h_use, t, t_new, out_t, chan, row, stats, info, ys, fs)
         t = t_new
         _copy(y, ynew)
         _copy(K[0], K[6])
         stats[ST_STEPS] += 1
         info[IN_H] = h_use
-        row = _finish_step(S, W, t, y, K[0], out_t, chan, row, pending, stats, info)
+        row = _finish_step(S, W, t, y, K[0], out_t, chan, row, pending, stats, info, land)
         pending = -1
     info[IN_TIME] = t

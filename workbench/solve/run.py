@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,14 +25,20 @@ import pandas as pd
 
 from .. import params as _p
 from .builder import System
-from .evaluation import prepare
-from .integrate import (IN_E_REF, IN_EVENT_ENERGY, IN_H, IN_TIME, N_SCRATCH, ST_REJECTED, ST_RHS, ST_ROWS,
-                        ST_STATUS, ST_STEPS, STATUS_OK, STATUS_TEXT, gravity_energy, integrate_dopri5, integrate_rk4,
-                        kinetic_energy)
+from .evaluation import make_work, prepare, sampling_work
+from .integrate import (IN_BALANCE_ERR, IN_EVENT_ENERGY, IN_E_REF, IN_H, IN_TIME, N_INFO, N_SCRATCH, STATUS_OK,
+                        STATUS_TEXT, ST_REJECTED, ST_RHS, ST_ROWS, ST_STATUS, ST_STEPS, gravity_energy,
+                        integrate_dopri5, integrate_rk4, kinetic_energy)
 from .layout import A_ELASTIC, B_MASS, BODY_STATES, EV_TIME, V_OFF
+from .notice import compiling, first_call
 from .rhs import rhs
 
 METHODS = ("dopri5", "rk4")
+SAMPLING = ("dense", "landing")
+#: state kinds of the absolute tolerance, with their units (the error norm divides each state's error by
+#: atol[kind] + rtol |y|)
+STATE_KINDS = {"position": "m", "orientation": "- (quaternion)", "velocity": "m/s",
+               "angular_velocity": "rad/s", "internal": "m (element states)"}
 #: height [m] of the potential-energy allowance in the runaway reference energy
 REFERENCE_LIFT = 1.0
 
@@ -73,8 +80,10 @@ class RunResult:
     summary : dict
         method, t_end_s, n_steps, n_rejected, n_rhs, wall_time_s, real_time_factor
         (wall / simulated), last_step_s, events_s (firing time of each event, None if
-        it did not fire), event_energy_J, energy_balance_error_J (largest drift of
-        ``energy_balance_J``), reference_energy_J (of the runaway check).
+        it did not fire), event_energy_J, energy_balance_error_J (largest drift of the energy
+        balance from t = 0 over the accepted steps' end states: the integration's error, whatever the
+        output sampling; the ``energy_balance_J`` channel of dense samples adds the interpolation's),
+        reference_energy_J (of the runaway check).
     wall_time_s : float
         Wall time of the compiled integration [s].
     n_steps, n_rhs : int
@@ -123,9 +132,46 @@ def _worst(system: System, y_fail, arrays, W):
     return body, element
 
 
-def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | None = None, rtol: float = 1e-6,
-        atol: float = 1e-8, h_min: float = 1e-10, h_max: float = 1e-2, output_rate_hz: float = 1000.0,
-        energy_factor: float = 100.0, initial_state=None) -> RunResult:
+def tolerance_vector(system: System, tol, name: str = "atol", defaults: dict | None = None,
+                     allow_zero: bool = False) -> np.ndarray:
+    """One tolerance per error-controlled state: a number for all, or a dict by state kind.
+
+    Kinds (:data:`STATE_KINDS`): ``position`` [m] and ``orientation`` [-] (the quaternion) of each body,
+    ``velocity`` [m/s] and ``angular_velocity`` [rad/s] (body axes), ``internal`` (element states, e.g. a
+    damper's extension [m]); kinds missing from the dict take ``defaults``. Absolute tolerances are in
+    the units of each kind, relative ones dimensionless.
+    """
+    check = _p.non_negative if allow_zero else _p.positive
+    if isinstance(tol, dict):
+        unknown = sorted(set(tol) - set(STATE_KINDS))
+        if unknown:
+            raise _p.ParameterError(name, unknown, f"state kinds among {list(STATE_KINDS)}")
+        kinds = {**defaults, **{k: check(f"{name}[{k!r}]", v, STATE_KINDS[k] if name == "atol" else "")
+                                for k, v in tol.items()}}
+    else:
+        value = check(name, tol)
+        kinds = {k: value for k in STATE_KINDS}
+    a = system.arrays
+    vec = np.full(a.n_err, kinds["internal"])
+    per_body = np.concatenate([np.full(3, kinds["position"]), np.full(4, kinds["orientation"]),
+                               np.full(3, kinds["velocity"]), np.full(3, kinds["angular_velocity"])])
+    vec[:BODY_STATES * a.n_bodies] = np.tile(per_body, a.n_bodies)
+    return vec
+
+
+#: default DOPRI5 tolerances, chosen by benchmarks/bench_integrator_settings.py (environment.md, "Integrator
+#: tolerances"): relative 1e-4 and absolute 1e-6 (in each kind's unit); positions by the absolute tolerance
+#: alone, since a relative one would scale with the distance from the global origin (5 cm at x = 500 m)
+DEFAULT_RTOL = {"position": 0.0, "orientation": 1e-4, "velocity": 1e-4, "angular_velocity": 1e-4, "internal": 1e-4}
+DEFAULT_SAMPLING = "dense"
+DEFAULT_ATOL = {"position": 1e-9, "orientation": 1e-6, "velocity": 1e-6, "angular_velocity": 1e-6,
+                "internal": 1e-6}
+
+
+def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | None = None,
+        rtol=None, atol=None, h_min: float = 1e-10, h_max: float = 1e-2,
+        output_rate_hz: float = 1000.0, sampling: str | None = None, energy_factor: float = 100.0,
+        initial_state=None) -> RunResult:
     """Integrate the System from t = 0 to t_end.
 
     Parameters
@@ -138,12 +184,21 @@ def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | Non
         Adaptive Dormand-Prince 5(4) or classical RK4 with fixed step ``dt``.
     dt : float
         RK4: the step [s] (required). DOPRI5: the first step [s] (default: automatic).
-    rtol, atol : float
-        DOPRI5 relative and absolute tolerances (same units as each state).
+    rtol : float or dict, optional
+        DOPRI5 relative tolerances [-]: one number for every state, or a dict by state kind (as ``atol``;
+        0 allowed: that kind is controlled by its absolute tolerance alone); default :data:`DEFAULT_RTOL`.
+    atol : float or dict, optional
+        DOPRI5 absolute tolerances: one number for every state (its units), or a dict by state kind
+        (``position`` [m], ``orientation`` [-], ``velocity`` [m/s], ``angular_velocity`` [rad/s],
+        ``internal``); default :data:`DEFAULT_ATOL` (:func:`tolerance_vector`).
     h_min, h_max : float
         DOPRI5 step bounds [s]; a step below h_min stops the run (DivergenceError).
     output_rate_hz : float
-        Output sampling rate [Hz]; steps land exactly on the sample times.
+        Output sampling rate [Hz].
+    sampling : {"dense", "landing"}, optional
+        DOPRI5: channels at the output times from the continuous extension of each step, every sample
+        evaluated once for its element outputs (steps set by accuracy alone); or every step shortened to
+        land on the next output time. RK4 always lands. Default :data:`DEFAULT_SAMPLING`.
     energy_factor : float
         Runaway limit: kinetic energy above energy_factor x (initial kinetic +
         |initial elastic| energy + every body lifted by REFERENCE_LIFT = 1 m) stops the run;
@@ -176,8 +231,9 @@ def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | Non
             raise _p.ParameterError("dt", dt, "a step [s] > 0 (required for rk4)", "s")
         dt = _p.positive("dt", dt, "s")
     else:
-        rtol = _p.positive("rtol", rtol)
-        atol = _p.positive("atol", atol)
+        rtol_vec = tolerance_vector(system, DEFAULT_RTOL if rtol is None else rtol, "rtol", DEFAULT_RTOL, True)
+        atol_vec = tolerance_vector(system, DEFAULT_ATOL if atol is None else atol, "atol", DEFAULT_ATOL)
+        sampling = DEFAULT_SAMPLING if sampling is None else _p.choice("sampling", sampling, SAMPLING)
         h_min = _p.positive("h_min", h_min, "s")
         h_max = _p.positive("h_max", h_max, "s")
         if h_min >= h_max:
@@ -188,34 +244,52 @@ def run(system: System, t_end: float, *, method: str = "dopri5", dt: float | Non
     out_t = output_times(t_end, rate)
     chan = np.full((out_t.size, len(system.channel_names)), np.nan)
     stats = np.zeros(5, dtype=np.int64)
-    info = np.zeros(4)
+    info = np.zeros(N_INFO)
     y_fail = np.zeros_like(y)
     # reference energy of the runaway check, from the initial state
     first = np.zeros_like(y)
-    rhs(0.0, y, first, arrays, W)
+    with compiling("the engine's right-hand side") if first_call(rhs) else nullcontext():
+        rhs(0.0, y, first, arrays, W)
     lift = REFERENCE_LIFT * float(np.linalg.norm(arrays.gravity)) * float(np.sum(arrays.body[:, B_MASS]))
     info[IN_E_REF] = float(kinetic_energy(arrays, y)) + abs(float(W.acc[A_ELASTIC])) + lift
 
-    start = time.perf_counter()
     scratch = np.zeros((N_SCRATCH, y.size))
+    integrator = integrate_rk4 if method == "rk4" else integrate_dopri5
+    if first_call(integrator):
+        # compile (or load) the integrator on a copy of the tables with t_end = 0, so that a notice says
+        # compiling only while it compiles
+        warm = system.mutable_copy()
+        Wc, yc = make_work(warm, len(system.output_names)), y.copy()
+        args = (warm, Wc, yc, 0.0)
+        with compiling(f"the {method.upper()} integrator"):
+            if method == "rk4":
+                integrate_rk4(*args, dt, out_t[:0], chan[:0], energy_factor, stats.copy(), info.copy(),
+                              y_fail.copy(), scratch.copy())
+            else:
+                integrate_dopri5(*args, 1e-3, tolerance_vector(system, 1e-6), tolerance_vector(system, 1e-6),
+                                 1e-9, 1e-2, out_t[:0], chan[:0], energy_factor, stats.copy(), info.copy(),
+                                 y_fail.copy(), scratch.copy(), sampling_work(warm, Wc, len(system.output_names)),
+                                 True)
+    start = time.perf_counter()
     if method == "rk4":
         integrate_rk4(arrays, W, y, t_end, dt, out_t, chan, energy_factor, stats, info, y_fail, scratch)
     else:
-        integrate_dopri5(arrays, W, y, t_end, h0, rtol, atol, h_min, h_max, out_t, chan, energy_factor, stats,
-                         info, y_fail, scratch)
+        Ws = sampling_work(arrays, W, len(system.output_names))
+        integrate_dopri5(arrays, W, y, t_end, h0, rtol_vec, atol_vec, h_min, h_max, out_t, chan, energy_factor, stats,
+                         info, y_fail, scratch, Ws, sampling == "dense")
     wall = time.perf_counter() - start
 
     rows = int(stats[ST_ROWS])
-    channels = pd.DataFrame(chan[:rows], columns=list(system.channel_names))
+    # a view of the compiled output (no copy: a 13-car, 10 s, 1 kHz run holds ~370 MiB of channels)
+    channels = pd.DataFrame(chan[:rows], columns=list(system.channel_names), copy=False)
     events = {name: (None if not math.isfinite(arrays.ev_f[k, EV_TIME]) else float(arrays.ev_f[k, EV_TIME]))
               for k, name in enumerate(system.event_names)}
-    balance = channels["energy_balance_J"].to_numpy()
     summary = {
         "method": method, "t_end_s": float(info[IN_TIME]), "n_steps": int(stats[ST_STEPS]),
         "n_rejected": int(stats[ST_REJECTED]), "n_rhs": int(stats[ST_RHS]), "wall_time_s": wall,
         "real_time_factor": wall / max(float(info[IN_TIME]), 1e-300), "last_step_s": float(info[IN_H]),
         "events_s": events, "event_energy_J": float(info[IN_EVENT_ENERGY]),
-        "energy_balance_error_J": float(np.max(np.abs(balance - balance[0]))) if rows else float("nan"),
+        "energy_balance_error_J": float(info[IN_BALANCE_ERR]),
         "reference_energy_J": float(info[IN_E_REF]),
     }
     status = int(stats[ST_STATUS])

@@ -516,7 +516,10 @@ def _tangent_residual(seg, pan, x, y, s):
     return dx * c + dy * sn, -dx * sn + dy * c, kappa
 
 
-_PROJ_TOL = 1e-10  # [m] step size at which the Newton iteration stops (round-off level for km-long tracks)
+_PROJ_TOL = 1e-10  # [m] bisection resolution of the bracket fallback (round-off level for km-long tracks)
+# [m] a Newton step this small is the last one: it leaves ~ kappa step^2 (< 1e-12 m for R > 100 m) and spares
+# the evaluation that would confirm it (issue 14: two plan evaluations per projection from a warm start)
+_PROJ_ACCEPT = 1e-5
 _PROJ_MAXIT = 20
 _PROJ_SAMPLES = 64
 
@@ -571,10 +574,11 @@ def track_project(tables, x, y, s_guess, window):
         step = f / den
         if abs(s + step - s_guess) > window:
             break
+        if abs(step) < _PROJ_ACCEPT:
+            # quadratic convergence: the error this step leaves is ~ kappa step^2 < 1e-12 m, and the offset
+            # changes over it by ~ f kappa step, below round-off: no further evaluation
+            return s + step, d, 0
         s += step
-        if abs(step) < _PROJ_TOL:
-            f, d, kappa = _tangent_residual(seg, pan, x, y, s)
-            return s, d, 0
     # bracket fallback: sample, pick the + to - sign change nearest the guess, bisect
     lo_s = s_guess - window
     h = 2.0 * window / _PROJ_SAMPLES

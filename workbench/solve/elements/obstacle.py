@@ -168,7 +168,8 @@ TYPE = ElementType(
                  ("ob_vec", "np.ndarray", "(4, 3) candidate centre (s, y, z), axis, velocity, omega (track frame)"),
                  ("ob_fl", "np.ndarray", "(0, 6) feature loads (not accumulated by the engine)"),
                  ("ob_gl", "np.ndarray", "(0, 3) group loads (not accumulated by the engine)")),
-    make_system_arrays=_system_arrays, make_work_arrays=_work_arrays, accepted_step="update_slots",
+    make_system_arrays=_system_arrays, make_work_arrays=_work_arrays, shared_work=("ob_slots",),
+    accepted_step="update_slots",
     projects_body_j=True)   # the projection of body j starts the candidates' search
 
 
