@@ -9,10 +9,11 @@ Measured per tree (its own ``.venv`` if it has one, else this interpreter; ``PYT
 
 * ``rhs_us``: one bare right-hand-side evaluation of the Australian passenger car on an R 600 m curve
   (the System of ``bench_vehicle.py``, case ``curve``), a compiled loop at the initial state;
-* ``run_s``: ``run`` of the car for ``--t-end`` seconds with the tree's default settings, and
+* ``run_cpu_s``: CPU time of ``run`` of the car for ``--t-end`` seconds with the tree's default settings, and
   ``n_rhs`` / ``n_steps`` of that run (so a change of step count and of RHS cost can be told apart).
 
-Compile and cache loading happen in a warm-up before timing. No assertion: speed is reported.
+Compile and cache loading happen in a warm-up before timing; times are CPU times of the measuring process
+(``time.process_time``, one core). No assertion: speed is reported.
 
     python benchmarks/bench_before_after.py --before ../baseline --after . [--rounds 5] [--t-end 2]
 """
@@ -60,9 +61,9 @@ def bare(system, calls, repeat=5):
     loop(S, W, y0, y, dy, 10)
     t = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         loop(S, W, y0, y, dy, calls)
-        t.append((time.perf_counter() - t0) / calls * 1e6)
+        t.append((time.process_time() - t0) / calls * 1e6)
     return statistics.median(t)
 
 t_end = float(sys.argv[1])
@@ -72,8 +73,9 @@ track = Alignment([Tangent(30.0), Transition.between_radii(40.0, math.inf, 600.0
 system = build_vehicle(tpl, track, s0=109.0, speed=30.0)[0]
 out = {"rhs_us": bare(system, 20000)}
 run(system, 0.2)
+t0 = time.process_time()
 r = run(system, t_end)
-out.update(run_s=r.wall_time_s, n_rhs=r.n_rhs, n_steps=r.n_steps)
+out.update(run_cpu_s=time.process_time() - t0, n_rhs=r.n_rhs, n_steps=r.n_steps)
 print("RESULT " + json.dumps(out))
 '''
 

@@ -110,6 +110,24 @@ def test_every_compiled_function_of_the_workbench_is_signed():
         assert locator.get_source_stamp()[1] == compile_cache.HOT_PATH_SIGNATURE
 
 
+def test_a_cached_function_outside_the_package_that_calls_workbench_code_is_signed_too():
+    # a test's or a benchmark's compiled loop over workbench code inlines it: keyed on its own file alone, it
+    # would keep the old workbench code (benchmarks/_timing.py measured a stale right-hand side this way)
+    from workbench.track.alignment import track_state
+
+    def calls_workbench(tables, s, out):
+        track_state(tables, s, out)
+
+    def plain(x):
+        return x + 1.0
+
+    assert compile_cache.references_workbench(calls_workbench)
+    assert not compile_cache.references_workbench(plain)
+    here = __file__
+    assert isinstance(compile_cache.SignedLocator.from_function(calls_workbench, here), compile_cache.SignedLocator)
+    assert compile_cache.SignedLocator.from_function(plain, here) is None
+
+
 _RUN = textwrap.dedent("""
     from workbench.solve import SystemBuilder, run
     b = SystemBuilder()

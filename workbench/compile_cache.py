@@ -24,9 +24,11 @@ and are deleted when the new folder is first used, before anything compiles
 there, and each entry's stamp carries the signature too. Nothing stale can
 load, and no manual ``make clean-cache`` is needed.
 
-The hook is a cache locator placed first in Numba's list; it only answers for
-files inside this package and wraps the locator Numba would have chosen, so
-other packages' caches are untouched. It is installed by ``workbench/__init__``
+The hook is a cache locator placed first in Numba's list; it answers for
+files inside this package, and for a cached function elsewhere (a test, a
+benchmark, a user's script) whose globals refer to compiled workbench code, since
+that function inlines the workbench too; it wraps the locator Numba would have
+chosen, so other packages' caches are untouched. It is installed by ``workbench/__init__``
 before any workbench module is compiled or loaded.
 """
 
@@ -129,6 +131,44 @@ _FOLDER_PREFIX = "workbench-"
 CACHE_FOLDER = _FOLDER_PREFIX + HOT_PATH_SIGNATURE[:16]
 
 
+def _inside(py_file) -> bool:
+    try:
+        return Path(py_file).resolve().is_relative_to(PACKAGE_ROOT)
+    except (OSError, ValueError, TypeError):
+        return False
+
+
+def _global_names(code) -> set:
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if hasattr(const, "co_names"):
+            names |= _global_names(const)
+    return names
+
+
+def references_workbench(py_func) -> bool:
+    """Whether a function outside the package calls compiled workbench code (a test's or a benchmark's loop
+    over the engine's right-hand side): a global it names is a workbench module or compiled workbench
+    function."""
+    glob = getattr(py_func, "__globals__", {})
+    code = getattr(py_func, "__code__", None)
+    values = [glob.get(name) for name in (_global_names(code) if code is not None else ())]
+    for cell in getattr(py_func, "__closure__", None) or ():
+        try:
+            values.append(cell.cell_contents)
+        except ValueError:   # an empty cell
+            pass
+    for value in values:
+        if isinstance(value, type(sys)):
+            if value.__name__ == "workbench" or value.__name__.startswith("workbench."):
+                return True
+            continue
+        inner = getattr(value, "py_func", None)
+        if inner is not None and _inside(getattr(getattr(inner, "__code__", None), "co_filename", "")):
+            return True
+    return False
+
+
 class SignedLocator(_caching._CacheLocator):
     """Numba cache locator for workbench files: Numba's own locator, in a folder named by the signature.
 
@@ -172,11 +212,7 @@ class SignedLocator(_caching._CacheLocator):
 
     @classmethod
     def from_function(cls, py_func, py_file):
-        try:
-            inside = Path(py_file).resolve().is_relative_to(PACKAGE_ROOT)
-        except (OSError, ValueError):
-            inside = False
-        if not inside:
+        if not (_inside(py_file) or references_workbench(py_func)):
             return None
         for fallback in cls._fallbacks:
             inner = fallback.from_function(py_func, py_file)

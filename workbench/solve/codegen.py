@@ -88,14 +88,16 @@ def render(types) -> str:
     lines = [HEADER, COMMAND, f"{HASH_PREFIX}{source_hash(types)}",
              '"""Engine dispatch over the element types: the System record, the run scratch and the element pass."""',
              "", "from __future__ import annotations", "", "from typing import NamedTuple", "", "import numpy as np",
-             "", "from .. import elements", "from .._jit import hot"]
+             "", "from .. import elements", "from .._jit import inline"]
     lines += ["", "ELEMENT_KEYS = (" + ", ".join(repr(k) for k in keys) + ",)", "", ""]
     lines += _record("SystemArrays", "Everything the compiled right-hand side reads (one run may copy the mutable "
                      "tables).", system)
     lines += ["", ""]
     lines += _record("Work", "Scratch arrays of one run, allocated once in Python (the hot path cannot allocate).",
                      work)
-    lines += ["", "", "@hot", "def element_pass(t, y, dy, S, W):",
+    # inlined into the caller (Numba IR): a separately compiled function would take the two records by
+    # value, a copy of some 4 kB per call (measured: 6 % of a vehicle's RHS, 17 % of its run)
+    lines += ["", "", "@inline", "def element_pass(t, y, dy, S, W):",
               '    """Every element loop in ELEMENT_TYPES order; (elastic energy [J], dissipated power [W], support '
               'power [W])."""',
               "    nodes = S.curve_nodes", "    index = S.curve_index", "    g0 = S.curve_g0", "    kin = W.kin",
@@ -112,7 +114,7 @@ def render(types) -> str:
         call = f"    e, d, w = elements.{leaf}.evaluate({args})"
         lines += _wrap(call, len(f"    e, d, w = elements.{leaf}.evaluate("))
         lines += ["    energy += e", "    diss += d", "    work += w"]
-    lines += ["    return energy, diss, work", "", "", "@hot", "def accepted_step(S, W):",
+    lines += ["    return energy, diss, work", "", "", "@inline", "def accepted_step(S, W):",
               '    """The element types\' hooks at an accepted state (once per accepted step and at t = 0)."""']
     hooks = [t for t in types if t.accepted_step]
     for t in hooks:

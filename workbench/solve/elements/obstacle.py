@@ -113,7 +113,7 @@ from ...contact.obstacles import (C_AX, C_AY, C_AZ, C_H, C_PX, C_PY, C_PZ, C_R, 
                                   SLOT_FEATURE, SLOT_FORCE, SLOT_V0, candidate_forces, global_to_track)
 from ...track.alignment import N_STATE as _N_TRACK_STATE
 from .. import checks
-from .._jit import hot
+from .._jit import hot, inline
 from ..element_type import ElementType, float_columns, int_columns
 from ..kinematics import add_force, add_moment
 from ..layout import ACTIVE, BODY_I, BODY_J, K_OMG, K_POS, K_TC, K_TS, K_VEL, OUT
@@ -308,7 +308,7 @@ def evaluate(it, ft, nodes, index, g0, y, dy, kin, R, TT, geo, eout, align, tabl
     return _forces(it, ft, kin, R, TT, eout, align, tables, cand, slots, res, st, Q, vec, fl, gl, False)
 
 
-@hot
+@inline
 def update_slots(S, W):
     """Store impact velocities and free separated pairs at an accepted state (the last evaluation's ``kin``).
 
