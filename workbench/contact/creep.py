@@ -172,7 +172,7 @@ _KC = _build_pchip()   # frozen into the compiled code as a constant
 _LN4 = math.log(4.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _table_coefficients(t, nu):
     """C11, C22, C23, C33 from the PCHIP table of 1/C at axis value t in [0.1, 1.9], quadratic in nu."""
     i = int((t - 0.1) * 10.0)
@@ -223,7 +223,7 @@ def _asymptotes(g, nu, a_longer):
     return c11, c22, c23
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def kalker_coefficients(a_over_b, nu):
     """Kalker's linear creep coefficients C11, C22, C23, C33 [-] for an ellipse a/b and Poisson ratio nu.
 

@@ -790,7 +790,7 @@ def _table_2d(W, R, rz, par, ry_min, ry_max, shifts, rolls, contact, wheel):
 
 # -- compiled look-ups for the vehicle loop ---------------------------------------------------------
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _cell(x, x0, dx, n):
     u = (x - x0) / dx
     clamped = 0
@@ -892,7 +892,7 @@ def interp_wheelset_1d(wheelset, y0, dy, y, out):
     return clamped
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def interp_contact_2d(contact, y0, dy, phi0, dphi, y, phi, out):
     """Contact points at (shift y, roll phi) from a 2-D table, bilinear over the valid corners.
 
@@ -946,7 +946,7 @@ def interp_contact_2d(contact, y0, dy, phi0, dphi, y, phi, out):
     return 1 if (c1 or c2) else 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def interp_wheel_2d(wheel, y0, dy, phi0, dphi, y, phi, out):
     """Wheel fields at (y, phi), bilinear; status and counts take the largest corner value; returns 1 if clamped."""
     i, t, c1 = _cell(y, y0, dy, wheel.shape[0])

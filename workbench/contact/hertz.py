@@ -218,7 +218,7 @@ _H = _S_MAX / _N_INTERVALS
 _INV_H = 1.0 / _H
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _coefficients_long_short_fast(s):
     if s >= _S_MAX:
         return _coefficients_long_short(s)
@@ -231,7 +231,7 @@ def _coefficients_long_short_fast(s):
     return m, n, kappa
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def ellipse_coefficients(A, B):
     """Hertz coefficients m, n, kappa from the precomputed spline table (exact solver beyond it).
 
@@ -308,7 +308,7 @@ def hertz_stiffness(A, B, E_star):
     return kappa * E_star / math.sqrt(A + B)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _semi_axes(m, n, A, B, E_star, N):
     # c^3 = 3N / (4 E* (A+B));  p0 = 3N/(2 pi a b) = 3 c (4 E* (A+B)/3) / (2 pi m n), finite at N = 0
     q = 4.0 * E_star * (A + B) / 3.0
@@ -346,7 +346,7 @@ def hertz_ellipse(A, B, E_star, N):
     return _semi_axes(m, n, A, B, E_star, N)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def hertz_normal_contact(A, B, E_star, delta, ddelta, c_n):
     """Normal force from the penetration, with damping, and the ellipse it produces.
 
