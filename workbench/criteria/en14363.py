@@ -50,7 +50,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from scipy import signal as _sig
 
 from workbench.params import ParameterError, finite, in_range, positive
 
@@ -124,6 +123,8 @@ def en14363_lowpass(signal, time_s, cutoff_hz: float = 20.0):
     fc = positive("cutoff_hz", cutoff_hz, "Hz")
     if not fc < 0.5 * fs:
         raise ParameterError("cutoff_hz", fc, f"below half the sampling rate ({0.5 * fs:g} Hz)", "Hz")
+    from scipy import signal as _sig  # here, not at import: scipy.signal takes ~1 s to import
+
     sos = _sig.butter(_FILTER_ORDER, fc, btype="low", fs=fs, output="sos")
     pad = 3 * (2 * len(sos) + 1)
     if x.size <= pad:

@@ -378,8 +378,15 @@ def names() -> list[str]:
 
 
 def get(name: str) -> Scenario:
-    """The registered scenario called ``name``; UnknownScenario (a KeyError) listing the known ones."""
-    _load_builtins()
+    """The registered scenario called ``name``; UnknownScenario (a KeyError) listing the known ones.
+
+    A study key is looked up by importing that study's module alone (``workbench run vehicle_curve`` does
+    not import the other studies: a second less of a warm start); anything else loads every study.
+    """
+    if name not in _REGISTRY and f"{__package__}.{name}" in study_modules():
+        importlib.import_module(f"{__package__}.{name}")
+    if name not in _REGISTRY:
+        _load_builtins()
     try:
         return _REGISTRY[name]
     except KeyError:

@@ -55,7 +55,6 @@ from pathlib import Path
 import numba
 import numpy as np
 import pandas as pd
-import scipy.signal
 
 from .. import params as _p
 
@@ -593,6 +592,8 @@ def estimate_psd(s, values, segment_length: float = 1024.0):
         raise _p.ParameterError("s", "non-uniform or non-increasing grid", "uniformly spaced and increasing", "m")
     seg_len = _p.positive("segment_length", segment_length, "m")
     nperseg = min(s.size, int(round(seg_len / ds[0])))
+    import scipy.signal  # here, not at import: scipy.signal takes ~1 s to import
+
     f, s_f = scipy.signal.welch(v, fs=1.0 / ds[0], window="hann", nperseg=nperseg, noverlap=nperseg // 2,
                                 detrend="constant", scaling="density")
     return 2.0 * math.pi * f[1:], s_f[1:] / (2.0 * math.pi)
