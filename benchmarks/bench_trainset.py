@@ -8,7 +8,7 @@ containment paper's curve, no cant) at 30 m/s:
 * ``single``: the locomotive alone (``single_vehicle=0``), same placement and speed.
 
 A 0.2 s warm-up run compiles (or loads from ``NUMBA_CACHE_DIR``) every kernel first, so the figures exclude
-compile time. Default DOPRI5 (rtol 1e-6, atol 1e-8), channels at ``--output-rate``. Reported per case,
+compile time. Default DOPRI5 settings (environment.md, "Integrator tolerances"), channels at ``--output-rate``. Reported per case,
 medians over ``--repeat`` runs: wall time of ``run`` (``RunResult.wall_time_s``), wall per simulated
 second, RHS evaluations and steps, wall per RHS inside the run, the time of one bare RHS evaluation at the
 initial state (compiled loop); then the pair / single ratios. One core (serial compiled engine).

@@ -2,9 +2,9 @@
 
 The vehicle is the Australian passenger car (``load_vehicle("australian_passenger_car")``: carbody, two
 bogies, four wheelsets, the wheel-rail element on its 2-D contact table) built by
-:func:`workbench.vehicle.assemble.build_vehicle`, run with the default DOPRI5 (rtol 1e-6, atol 1e-8) and
-channels at 1 kHz (``--output-rate``; the integrator lands a step on every sample time, so the
-sampling interval caps the step). Cases:
+:func:`workbench.vehicle.assemble.build_vehicle`, run with the default DOPRI5 settings (environment.md,
+"Integrator tolerances") and channels at 1 kHz (``--output-rate``; from the continuous extension, so the
+sampling interval does not cap the step). Cases:
 
 * ``curve``: R 600 m, cant 0.10 m, 30 m/s, the vehicle in the circular curve from the start (the first
   steady-curving case of tests/vehicle/test_engine_checks.py);

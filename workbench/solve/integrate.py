@@ -71,8 +71,13 @@ DOPRI5's, and each costs more: a 4th-order Rosenbrock step is 6 evaluations
 plus 6 back-substitutions (>= 64 us with the Jacobian reused) against 24 us
 for DOPRI5, and a fresh finite-difference Jacobian plus LU adds about 0.5 ms.
 Wheel-rail contact stiffness (~1e9 N/m on a 1.5 t wheelset: ~4 ms limit)
-does not change this; a very soft creep regime (speed near zero) or
-flexible track with light nodes might, and should be measured again then.
+does not change this; a very soft creep regime (speed near zero) might.
+Flexible track does (measured 2026-12-24, environment.md "Speed"): with the
+rtol 1e-4 defaults a vehicle on the moving track pieces takes 0.54 ms steps
+that do not lengthen with looser tolerances, so that run is at DOPRI5's
+stability limit of a stiff track-piece mode (the rigid-track car: 1.04 ms,
+accuracy-limited). That is where a semi-implicit treatment of the track
+pieces alone would pay; not done.
 
 Divergence
 ----------
