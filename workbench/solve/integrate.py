@@ -74,9 +74,10 @@ Wheel-rail contact stiffness (~1e9 N/m on a 1.5 t wheelset: ~4 ms limit)
 does not change this; a very soft creep regime (speed near zero) might.
 Flexible track does (measured 2026-12-24, environment.md "Speed"): with the
 rtol 1e-4 defaults a vehicle on the moving track pieces takes 0.54 ms steps
-that do not lengthen with looser tolerances, so that run is at DOPRI5's
-stability limit of a stiff track-piece mode (the rigid-track car: 1.04 ms,
-accuracy-limited). That is where a semi-implicit treatment of the track
+that do not lengthen with looser tolerances: the track blocks' vertical and
+roll mode on the Hertz contact (-440 +- 2660i 1/s) sets them at h |lambda|
+about 1.5, the edge of stability of the step control (the rigid-track car:
+1.04 ms, accuracy-limited). That is where a semi-implicit treatment of the track
 pieces alone would pay; not done.
 
 Divergence

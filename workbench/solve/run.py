@@ -160,11 +160,13 @@ def tolerance_vector(system: System, tol, name: str = "atol", defaults: dict | N
 
 
 #: default DOPRI5 tolerances, chosen by benchmarks/bench_integrator_settings.py (environment.md, "Integrator
-#: tolerances"): relative 1e-4 and absolute 1e-6 (in each kind's unit); positions by the absolute tolerance
-#: alone, since a relative one would scale with the distance from the global origin (5 cm at x = 500 m)
+#: tolerances"): relative 1e-4; absolute 1e-9 m on positions (alone: a relative one would scale with the
+#: distance from the global origin, 5 cm at x = 500 m), 1e-5 rad/s on angular velocities (1e-6 held a
+#: flexible-track run to 0.54 ms steps through the track blocks' roll rate), 1e-6 otherwise (m/s: 1e-5 on
+#: velocities moved the overturning study's largest Y/Q near the critical speed by 8 %)
 DEFAULT_RTOL = {"position": 0.0, "orientation": 1e-4, "velocity": 1e-4, "angular_velocity": 1e-4, "internal": 1e-4}
 DEFAULT_SAMPLING = "dense"
-DEFAULT_ATOL = {"position": 1e-9, "orientation": 1e-6, "velocity": 1e-6, "angular_velocity": 1e-6,
+DEFAULT_ATOL = {"position": 1e-9, "orientation": 1e-6, "velocity": 1e-6, "angular_velocity": 1e-5,
                 "internal": 1e-6}
 
 
