@@ -72,13 +72,11 @@ plus 6 back-substitutions (>= 64 us with the Jacobian reused) against 24 us
 for DOPRI5, and a fresh finite-difference Jacobian plus LU adds about 0.5 ms.
 Wheel-rail contact stiffness (~1e9 N/m on a 1.5 t wheelset: ~4 ms limit)
 does not change this; a very soft creep regime (speed near zero) might.
-Flexible track does (measured 2026-12-24, environment.md "Speed"): with the
-rtol 1e-4 defaults a vehicle on the moving track pieces takes 0.54 ms steps
-that do not lengthen with looser tolerances: the track blocks' vertical and
-roll mode on the Hertz contact (-440 +- 2660i 1/s) sets them at h |lambda|
-about 1.5, the edge of stability of the step control (the rigid-track car:
-1.04 ms, accuracy-limited). That is where a semi-implicit treatment of the track
-pieces alone would pay; not done.
+Flexible track comes close (measured 2026-12-24, environment.md "Speed"):
+the track blocks' vertical and roll mode on the Hertz contact
+(-440 +- 2660i 1/s) against 0.75 ms steps at the default tolerances gives
+h |lambda| = 2.0, where DOPRI5's stability along that ray ends at 2.9. A
+semi-implicit step on the block states alone would be the way past it.
 
 Divergence
 ----------
