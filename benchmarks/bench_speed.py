@@ -131,7 +131,7 @@ stop.set(); w.join()
 peak[0] = max(peak[0], rss())
 chan = res.channels.to_numpy(copy=False)
 print(json.dumps({"before": before, "peak": peak[0], "traced_peak": traced, "channels": chan.nbytes,
-                  "shape": list(chan.shape), "shares": bool(res.channels._mgr.blocks[0].values.base is not None)}))
+                  "shape": list(chan.shape)}))
 """
 
 
