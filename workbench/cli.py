@@ -6,6 +6,12 @@
     workbench run <scenario> --param k=v ... [--json]    one case of a scenario: summary, channels to a file
     workbench kernels                                    list the generated kernels
     workbench version
+
+Errors (every command): an error the user can cause (a bad parameter or data file, an unknown name, a
+missing or unwritable file) prints one line ``workbench <command>: <message>`` on stderr and exits with
+status 2; a run that failed (diverged, no equilibrium, a worker died) exits with 3; anything else is a
+bug: one line naming the exception, status 1. ``--debug`` (anywhere on the line) re-raises instead, with
+the traceback.
 """
 
 from __future__ import annotations
@@ -72,8 +78,41 @@ def cmd_kernels(_args) -> int:
     return 0
 
 
+#: exit status of an error the user caused (bad input, unknown name, missing file), and of a failed run
+EXIT_USER, EXIT_RUN_FAILED, EXIT_BUG = 2, 3, 1
+
+
+def _user_errors() -> tuple:
+    """Exception classes a user can cause with their input (exit status 2)."""
+    from .contact.profiles import ProfileError
+    from .criteria.channels import ChannelError
+    from .params import DataFileError, ParameterError
+    from .params.units import UnitError
+    from .studies.executors import ClusterUnreachable
+    from .studies.scenarios import UnknownScenario
+    from .track.irregularities import IrregularityFileError
+
+    return (ParameterError, DataFileError, UnitError, ProfileError, IrregularityFileError, UnknownScenario,
+            ChannelError, ClusterUnreachable, FileNotFoundError, PermissionError, IsADirectoryError,
+            NotADirectoryError, NotImplementedError)
+
+
+def _run_failures() -> tuple:
+    """Exception classes of a run that failed on valid input (exit status 3)."""
+    from .contact.steady import EquilibriumError
+    from .solve.run import DivergenceError
+    from .studies.executors import WorkerDied
+    from .studies.scenarios import Divergence
+
+    return (DivergenceError, Divergence, EquilibriumError, WorkerDied)
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     parser = argparse.ArgumentParser(prog="workbench", description="Railway derailment dynamics workbench")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an error (anywhere on the line)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("reproduce", help="execute the study notebooks and write figures and tables")
     p.add_argument("--out", default="reports", help="report folder (default: reports)")
@@ -91,7 +130,28 @@ def main(argv: list[str] | None = None) -> int:
     add_contact_parser(sub)
     add_run_parser(sub)
     args = parser.parse_args(argv)
-    return args.func(args)
+    if debug:
+        return args.func(args)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        print(f"workbench {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        return report_error(args.command, exc)
+
+
+def report_error(command: str, exc: BaseException) -> int:
+    """Print ``exc`` as one line on stderr (no traceback) and return its exit status."""
+    if isinstance(exc, _user_errors()):
+        status, what = EXIT_USER, ""
+    elif isinstance(exc, _run_failures()):
+        status, what = EXIT_RUN_FAILED, "the run failed: "
+    else:
+        status, what = EXIT_BUG, f"internal error ({type(exc).__name__}; rerun with --debug for the traceback): "
+    text = str(exc).strip() or type(exc).__name__
+    print(f"workbench {command}: {what}{text.splitlines()[0] if status != EXIT_USER else text}", file=sys.stderr)
+    return status
 
 
 if __name__ == "__main__":

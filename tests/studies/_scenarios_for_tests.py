@@ -68,3 +68,23 @@ def _no_warmup():
 
 # Cannot start: its warm-up fails in every worker.
 UNSTARTABLE = Scenario("test_unstartable", {"x": ParameterSpec(0.0, "m")}, _flaky, warmup=_no_warmup)
+
+
+def _diverging(params):
+    from workbench.solve.run import DivergenceError
+
+    t = np.arange(5) * 1e-3
+    channels = pd.DataFrame({"time_s": t, "x_m": 2.0 * t})
+    raise DivergenceError("runaway energy", 4e-3, "wheelset_1", "wheel_rail_1", channels, {})
+
+
+# Diverges at t = 4 ms after 5 output rows, as the engine's run() does.
+DIVERGING = Scenario("test_diverging", {"x": ParameterSpec(0.0, "m")}, _diverging)
+
+
+def _buggy(params):
+    raise IndexError("index 7 is out of bounds for axis 0 with size 3")
+
+
+# A defect in the scenario code (not the user's input).
+BUGGY = Scenario("test_buggy", {"x": ParameterSpec(0.0, "m")}, _buggy)

@@ -11,7 +11,8 @@
 object with ``--json``) and writes the channels to a parquet (or ``.csv``)
 file with ``--out``; an unknown scenario (the message names the registered
 ones), an unknown parameter or a bad value prints one line naming it and
-exits with status 2.
+exits with status 2; a run that fails (diverges) exits with 3 and, with
+``--out``, writes the rows computed before the failure (and says so).
 
 ``sweep``: grid values are comma-separated, or ``start:stop:num`` for ``num`` evenly spaced
 values from start to stop inclusive (float and int parameters). Values are read
@@ -35,7 +36,7 @@ def add_run_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``run`` command to the ``workbench`` sub-command parsers; returns its parser."""
     p = subparsers.add_parser("run", help="run one case of a scenario and print its summary",
                               description="Run one case of a registered scenario (e.g. vehicle_curve).")
-    p.add_argument("scenario", help="scenario name (workbench.studies.scenarios registry: a study key)")
+    p.add_argument("scenario", help="scenario name (a study key of the workbench.studies registry), or package.module:attribute")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="parameter (repeatable)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--out", metavar="FILE", help="write the channels to FILE (.parquet or .csv)")
@@ -49,7 +50,9 @@ def cmd_run(args) -> int:
     from . import scenarios
 
     try:
-        sc = scenarios.get(args.scenario)
+        if args.out:
+            _check_out(args.out)
+        sc = scenarios.resolve(args.scenario)
         params = {}
         for item in args.param:
             key, sep, text = item.partition("=")
@@ -57,10 +60,19 @@ def cmd_run(args) -> int:
                 raise ParameterError("--param", item, "KEY=VALUE")
             sc.check_names([key])
             params[key] = sc.parameters[key].parse(key, text)
-        result = sc(**params)
     except (ParameterError, KeyError, NotImplementedError) as exc:
         print(f"workbench run: {exc}", file=sys.stderr)
         return 2
+    try:
+        result = sc(**params)
+    except Exception as exc:
+        # a failed run keeps what it computed: the channels up to the failure go to --out, and it says so
+        partial = _partial_channels(exc)
+        if args.out and partial is not None:
+            _write_channels(partial, args.out)
+            print(f"workbench run: wrote the {len(partial)} rows computed before the failure to {args.out}",
+                  file=sys.stderr)
+        raise
     summary = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in result.summary.items()}
     if args.json:
         print(json.dumps(summary))
@@ -68,11 +80,43 @@ def cmd_run(args) -> int:
         for k, v in summary.items():
             print(f"{k} = {v}")
     if args.out and result.channels is not None:
-        if args.out.endswith(".csv"):
-            result.channels.to_csv(args.out, index=False)
-        else:
-            result.channels.to_parquet(args.out)
+        _write_channels(result.channels, args.out)
     return 0
+
+
+def _check_out(path: str) -> None:
+    """Refuse an ``--out`` that cannot be written before the run, not after it."""
+    import os
+    from pathlib import Path
+
+    from ..params import ParameterError
+
+    target = Path(path)
+    if target.suffix not in (".parquet", ".csv"):
+        raise ParameterError("--out", path, "a file name ending in .parquet or .csv")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise ParameterError("--out", path, f"a file in an existing folder ({folder} does not exist)")
+    if target.is_dir() or not os.access(folder, os.W_OK):
+        raise ParameterError("--out", path, "a writable file path")
+
+
+def _write_channels(channels, path: str) -> None:
+    if path.endswith(".csv"):
+        channels.to_csv(path, index=False)
+    else:
+        channels.to_parquet(path)
+
+
+def _partial_channels(exc: BaseException):
+    """The channels a failed run carries (``DivergenceError.channels``), on the error or its causes; else None."""
+    seen = 0
+    while exc is not None and seen < 10:
+        channels = getattr(exc, "channels", None)
+        if channels is not None and hasattr(channels, "to_parquet"):
+            return channels
+        exc, seen = exc.__cause__ or exc.__context__, seen + 1
+    return None
 
 
 def add_sweep_parser(subparsers) -> argparse.ArgumentParser:
