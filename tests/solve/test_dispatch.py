@@ -110,8 +110,8 @@ _TOY = textwrap.dedent('''
 
     from .._jit import hot
     from ..element_type import ElementType, float_columns, int_columns
-    from ..kinematics import apply_frame_force, attach, deflection
-    from ..layout import G_D, G_E, OUT
+    from ..kinematics import apply_frame_force_local, attach_local, axis_column, axis_deflection
+    from ..layout import OUT
 
     INTS = int_columns()
     FLOATS = float_columns(k=1)   # stiffness [N/m]
@@ -124,13 +124,16 @@ _TOY = textwrap.dedent('''
         energy = 0.0
         work = 0.0
         for e in range(it.shape[0]):
-            attach(it, ft, e, kin, R, TT, geo)
-            deflection(ft, e, geo)
-            u = geo[G_D, 2]
+            (pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz, wx, wy, wz,
+             e00, e01, e02, e10, e11, e12, e20, e21, e22) = attach_local(it, ft, e, kin, R, TT)
+            ex, ey, ez = axis_column(2, e00, e01, e02, e10, e11, e12, e20, e21, e22)
+            u, _ = axis_deflection(ft, e, 2, ex, ey, ez, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz,
+                                   vjx, vjy, vjz, wx, wy, wz)
             f = ft[e, K] * u
             energy += 0.5 * ft[e, K] * u * u
             eout[it[e, OUT]] = f
-            work += apply_frame_force(it, e, kin, geo, geo[G_E, 2] * f, geo[G_E + 1, 2] * f, geo[G_E + 2, 2] * f)
+            work += apply_frame_force_local(it, e, kin, ex * f, ey * f, ez * f, pix, piy, piz, vix, viy, viz,
+                                            pjx, pjy, pjz, wx, wy, wz)
         return energy, 0.0, work
 
 

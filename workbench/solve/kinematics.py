@@ -53,9 +53,8 @@ from ..track.alignment import (CANT_ANGLE, CANT_ANGLE_RATE, CURVATURE, GRADE, HE
                                Y, Z, track_project, track_rotation, track_state)
 from ._jit import hot, inline
 from .layout import (AXES, B_TRACK, BODY_I, BODY_J, BODY_STATES, EPS_LENGTH, FRAME, FRAME_GLOBAL, FRAME_J,
-                     FRAME_TRACK, G_D, G_DD, G_E, G_RI, G_RJ, G_VI, G_VJ, G_WE, GROUND, GROUND_TRACK, K_F, K_M,
-                     K_OMG, K_POS, K_TC, K_TD, K_TS, K_TSD, K_TT, K_TW, K_VEL, L0, POINT_I, POINT_J, Q_OFF,
-                     TRACK_WINDOW, V_OFF, W_OFF)
+                     FRAME_TRACK, GROUND, GROUND_TRACK, K_F, K_M, K_OMG, K_POS, K_TC, K_TD, K_TS, K_TSD, K_TT,
+                     K_TW, K_VEL, L0, POINT_I, POINT_J, Q_OFF, TRACK_WINDOW, V_OFF, W_OFF)
 
 _quaternion_matrix = _kernel("quaternion_matrix").function
 
@@ -113,64 +112,6 @@ def body_pass(n_bodies, body, tables, y, kin, R, TT, st):
             kin[b, K_OMG + i] = R[b, i, 0] * wx + R[b, i, 1] * wy + R[b, i, 2] * wz
         if body[b, B_TRACK] != 0.0:
             track_frame(tables, kin, TT, st, b)
-
-
-@hot
-def _point(F, b, kin, px, py, pz, geo, row_r, row_v, origin, w, vx, vy, vz):
-    """Position and velocity of a point p fixed in frame F[b] (origin kin[b, origin], rate kin[b, w])."""
-    rx = F[b, 0, 0] * px + F[b, 0, 1] * py + F[b, 0, 2] * pz
-    ry = F[b, 1, 0] * px + F[b, 1, 1] * py + F[b, 1, 2] * pz
-    rz = F[b, 2, 0] * px + F[b, 2, 1] * py + F[b, 2, 2] * pz
-    geo[row_r, 0] = kin[b, origin] + rx
-    geo[row_r, 1] = kin[b, origin + 1] + ry
-    geo[row_r, 2] = kin[b, origin + 2] + rz
-    wx = kin[b, w]
-    wy = kin[b, w + 1]
-    wz = kin[b, w + 2]
-    geo[row_v, 0] = vx + wy * rz - wz * ry
-    geo[row_v, 1] = vy + wz * rx - wx * rz
-    geo[row_v, 2] = vz + wx * ry - wy * rx
-
-
-@hot
-def attach(it, ft, e, kin, R, TT, geo):
-    """Attachment geometry of element e into geo (rows G_RI .. G_WE, element axes in rows G_E .. G_E + 2)."""
-    bi = it[e, BODY_I]
-    bj = it[e, BODY_J]
-    _point(R, bj, kin, ft[e, POINT_J], ft[e, POINT_J + 1], ft[e, POINT_J + 2], geo, G_RJ, G_VJ, K_POS, K_OMG,
-           kin[bj, K_VEL], kin[bj, K_VEL + 1], kin[bj, K_VEL + 2])
-    if it[e, GROUND] == GROUND_TRACK:
-        # ground point fixed in the track frame at body j's s: velocity ds/dt c'(s) + w x (T p)
-        sdot = kin[bj, K_TSD]
-        _point(TT, bj, kin, ft[e, POINT_I], ft[e, POINT_I + 1], ft[e, POINT_I + 2], geo, G_RI, G_VI, K_TC, K_TW,
-               sdot * kin[bj, K_TT], sdot * kin[bj, K_TT + 1], sdot * kin[bj, K_TT + 2])
-    else:
-        _point(R, bi, kin, ft[e, POINT_I], ft[e, POINT_I + 1], ft[e, POINT_I + 2], geo, G_RI, G_VI, K_POS, K_OMG,
-               kin[bi, K_VEL], kin[bi, K_VEL + 1], kin[bi, K_VEL + 2])
-    # reference frame F[fb], its angular velocity kin[fb, fw], and E = F A
-    frame = it[e, FRAME]
-    if frame == FRAME_TRACK:
-        F = TT
-        fb = bj
-        fw = K_TW
-    elif frame == FRAME_J:
-        F = R
-        fb = bj
-        fw = K_OMG
-    elif frame == FRAME_GLOBAL:
-        F = R
-        fb = kin.shape[0] - 1  # the ground slot: identity, at rest
-        fw = K_OMG
-    else:
-        F = R
-        fb = bi
-        fw = K_OMG
-    for k in range(3):
-        geo[G_WE, k] = kin[fb, fw + k]
-    for r in range(3):
-        for c in range(3):
-            geo[G_E + r, c] = (F[fb, r, 0] * ft[e, AXES + c] + F[fb, r, 1] * ft[e, AXES + 3 + c]
-                               + F[fb, r, 2] * ft[e, AXES + 6 + c])
 
 
 @inline
@@ -316,26 +257,6 @@ def apply_line_force_local(it, e, kin, f, nx, ny, nz, pix, piy, piz, vix, viy, v
     return -(fx * vix + fy * viy + fz * viz)
 
 
-@hot
-def deflection(ft, e, geo):
-    """d = E^T (P_j - P_i) - L0 and its rate E^T (v_j - v_i - w_E x (P_j - P_i)) into geo rows G_D, G_DD."""
-    dx = geo[G_RJ, 0] - geo[G_RI, 0]
-    dy = geo[G_RJ, 1] - geo[G_RI, 1]
-    dz = geo[G_RJ, 2] - geo[G_RI, 2]
-    wx = geo[G_WE, 0]
-    wy = geo[G_WE, 1]
-    wz = geo[G_WE, 2]
-    ux = geo[G_VJ, 0] - geo[G_VI, 0] - (wy * dz - wz * dy)
-    uy = geo[G_VJ, 1] - geo[G_VI, 1] - (wz * dx - wx * dz)
-    uz = geo[G_VJ, 2] - geo[G_VI, 2] - (wx * dy - wy * dx)
-    for k in range(3):
-        e0 = geo[G_E, k]
-        e1 = geo[G_E + 1, k]
-        e2 = geo[G_E + 2, k]
-        geo[G_D, k] = e0 * dx + e1 * dy + e2 * dz - ft[e, L0 + k]
-        geo[G_DD, k] = e0 * ux + e1 * uy + e2 * uz
-
-
 @inline
 def add_force(kin, b, fx, fy, fz, px, py, pz):
     """Accumulate force f (global) acting at the global point p on body slot b (moment about its CoM)."""
@@ -356,72 +277,3 @@ def add_moment(kin, b, mx, my, mz):
     kin[b, K_M] += mx
     kin[b, K_M + 1] += my
     kin[b, K_M + 2] += mz
-
-
-@hot
-def support_power(geo, fx, fy, fz, px, py, pz):
-    """Power of force f at global point p on the moving (track-frame) support of the current element [W]."""
-    wx = geo[G_WE, 0]
-    wy = geo[G_WE, 1]
-    wz = geo[G_WE, 2]
-    rx = px - geo[G_RI, 0]
-    ry = py - geo[G_RI, 1]
-    rz = pz - geo[G_RI, 2]
-    vx = geo[G_VI, 0] + wy * rz - wz * ry
-    vy = geo[G_VI, 1] + wz * rx - wx * rz
-    vz = geo[G_VI, 2] + wx * ry - wy * rx
-    return fx * vx + fy * vy + fz * vz
-
-
-@hot
-def apply_frame_force(it, e, kin, geo, fx, fy, fz):
-    """Apply the global force F = (fx, fy, fz): -F on body j, +F on body i, at the frame's points.
-
-    Returns the power delivered TO the bodies by a track-following ground
-    point (0 for fixed ground and body-body elements) [W].
-    """
-    bi = it[e, BODY_I]
-    bj = it[e, BODY_J]
-    frame = it[e, FRAME]
-    if frame == FRAME_J:
-        row_i = G_RI
-        row_j = G_RI
-    elif frame == FRAME_GLOBAL:
-        row_i = G_RI
-        row_j = G_RJ
-    else:
-        row_i = G_RJ
-        row_j = G_RJ
-    add_force(kin, bj, -fx, -fy, -fz, geo[row_j, 0], geo[row_j, 1], geo[row_j, 2])
-    add_force(kin, bi, fx, fy, fz, geo[row_i, 0], geo[row_i, 1], geo[row_i, 2])
-    if it[e, GROUND] != GROUND_TRACK:
-        return 0.0
-    return -support_power(geo, fx, fy, fz, geo[row_i, 0], geo[row_i, 1], geo[row_i, 2])
-
-
-@hot
-def line_geometry(geo):
-    """Length L = sqrt(|P_j - P_i|^2 + eps^2) [m], its rate [m/s] and the unit direction i -> j."""
-    dx = geo[G_RJ, 0] - geo[G_RI, 0]
-    dy = geo[G_RJ, 1] - geo[G_RI, 1]
-    dz = geo[G_RJ, 2] - geo[G_RI, 2]
-    length = math.sqrt(dx * dx + dy * dy + dz * dz + EPS_LENGTH * EPS_LENGTH)
-    nx = dx / length
-    ny = dy / length
-    nz = dz / length
-    rate = (nx * (geo[G_VJ, 0] - geo[G_VI, 0]) + ny * (geo[G_VJ, 1] - geo[G_VI, 1])
-            + nz * (geo[G_VJ, 2] - geo[G_VI, 2]))
-    return length, rate, nx, ny, nz
-
-
-@hot
-def apply_line_force(it, e, kin, geo, f, nx, ny, nz):
-    """Axial force f (> 0 tension): -f n on body j at P_j, +f n on body i at P_i; returns support power [W]."""
-    fx = f * nx
-    fy = f * ny
-    fz = f * nz
-    add_force(kin, it[e, BODY_J], -fx, -fy, -fz, geo[G_RJ, 0], geo[G_RJ, 1], geo[G_RJ, 2])
-    add_force(kin, it[e, BODY_I], fx, fy, fz, geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2])
-    if it[e, GROUND] != GROUND_TRACK:
-        return 0.0
-    return -support_power(geo, fx, fy, fz, geo[G_RI, 0], geo[G_RI, 1], geo[G_RI, 2])
