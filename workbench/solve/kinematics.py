@@ -182,7 +182,7 @@ def attach_local(it, ft, e, kin, R, TT):
 
 @inline
 def frame_force_points(it, e, pix, piy, piz, pjx, pjy, pjz):
-    """Where :func:`apply_frame_force` applies the force on body i and on body j: (qi, qj) as 6 values."""
+    """Where :func:`apply_frame_force_local` applies the force on body i and on body j: (qi, qj) as 6 values."""
     frame = it[e, FRAME]
     if frame == FRAME_J:
         return pix, piy, piz, pix, piy, piz
@@ -193,13 +193,17 @@ def frame_force_points(it, e, pix, piy, piz, pjx, pjy, pjz):
 
 @inline
 def apply_frame_force_local(it, e, kin, fx, fy, fz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, wx, wy, wz):
-    """:func:`apply_frame_force` with the attachment geometry passed in (from :func:`attach_local`)."""
+    """Apply the global force F = (fx, fy, fz): -F on body j, +F on body i, at :func:`frame_force_points`.
+
+    The attachment geometry comes from :func:`attach_local`. Returns the power delivered TO the bodies by a
+    track-following ground point (0 for fixed ground and body-body elements) [W].
+    """
     qix, qiy, qiz, qjx, qjy, qjz = frame_force_points(it, e, pix, piy, piz, pjx, pjy, pjz)
     add_force(kin, it[e, BODY_J], -fx, -fy, -fz, qjx, qjy, qjz)
     add_force(kin, it[e, BODY_I], fx, fy, fz, qix, qiy, qiz)
     if it[e, GROUND] != GROUND_TRACK:
         return 0.0
-    # power of the force on the moving support at qi (support_power with the geometry in registers)
+    # the support point qi moves with the track frame: v = v_i + w x (qi - P_i)
     rx = qix - pix
     ry = qiy - piy
     rz = qiz - piz
@@ -233,7 +237,7 @@ def axis_deflection(ft, e, a, ex, ey, ez, pix, piy, piz, vix, viy, viz, pjx, pjy
 
 @inline
 def line_local(pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz):
-    """:func:`line_geometry` from the geometry in registers: length [m], its rate [m/s], unit direction i -> j."""
+    """Length L = sqrt(|P_j - P_i|^2 + eps^2) [m], its rate [m/s] and the unit direction i -> j."""
     dx = pjx - pix
     dy = pjy - piy
     dz = pjz - piz
@@ -246,7 +250,7 @@ def line_local(pix, piy, piz, vix, viy, viz, pjx, pjy, pjz, vjx, vjy, vjz):
 
 @inline
 def apply_line_force_local(it, e, kin, f, nx, ny, nz, pix, piy, piz, vix, viy, viz, pjx, pjy, pjz):
-    """:func:`apply_line_force` with the geometry passed in; returns the support power [W]."""
+    """Axial force f (> 0 tension): -f n on body j at P_j, +f n on body i at P_i; returns the support power [W]."""
     fx = f * nx
     fy = f * ny
     fz = f * nz
